@@ -218,11 +218,15 @@ class Lpfb_tester {
 /// Watches ARAP's iterations for the test's decision: stop as soon as the layout passes
 /// (every face within h, none flipped: a valid flattening, whatever further iterations would
 /// give), or when after `patience` iterations it is still far from passing.
+/// With `runs`, a layout passes only when each run is also within `run_tolerance` of its
+/// length.
 inline Flattening_monitor decision_monitor(const Patch_view& patch, const Patch_geometry& g,
                                            const Developability_options& test,
-                                           std::size_t patience = 6, double hopeless = 3.0) {
-  return [&patch, &g, test, patience, hopeless](const std::vector<Eigen::Vector2d>& uv,
-                                                std::size_t iteration) {
+                                           const std::vector<Run_target>& runs = {},
+                                           double run_tolerance = 0, std::size_t patience = 6,
+                                           double hopeless = 3.0) {
+  return [&patch, &g, test, &runs, run_tolerance, patience, hopeless](
+             const std::vector<Eigen::Vector2d>& uv, std::size_t iteration) {
     double worst = 0;
     bool flipped = false;
     for (std::size_t f = 0; f < patch.number_of_faces(); ++f) {
@@ -231,7 +235,16 @@ inline Flattening_monitor decision_monitor(const Patch_view& patch, const Patch_
       const double r = g.area[f] > 0 ? a2 / g.area[f] - 1 : 0.0;
       worst = std::max(worst, test.measure == Area_measure::absolute ? std::abs(r) : r);
     }
-    if (!flipped && worst <= test.threshold) return true;
+    bool lengths_ok = true;
+    for (const Run_target& r : runs) {
+      double current = 0;
+      for (const auto& [a, b] : r.edges) current += (uv[a] - uv[b]).norm();
+      if (std::abs(current - r.length) > run_tolerance * r.length) {
+        lengths_ok = false;
+        break;
+      }
+    }
+    if (!flipped && worst <= test.threshold && lengths_ok) return true;
     return iteration >= patience && worst > hopeless * test.threshold;
   };
 }
@@ -246,6 +259,28 @@ class Arap_tester {
   static constexpr const char* name = "arap";
   static constexpr double bound_factor = 2.0;
   Arap_options options;
+  /// Stiffness (relative to the mean cotangent weight) of springs that pull every side of
+  /// every seam segment (Patch_view::boundary_runs()) to its 3D length, so that the two sides
+  /// of a seam come out as long, as sewing needs. A layout passes only when every run is
+  /// within `run_tolerance` of its length. 0: plain ARAP, boundary lengths free.
+  double run_length_weight = 0;
+  double run_tolerance = 0.002;
+
+  std::vector<Run_target> runs(const Patch_view& p) const {
+    std::vector<Run_target> out;
+    if (run_length_weight <= 0) return out;
+    for (const auto& run : p.boundary_runs()) {
+      Run_target r;
+      r.length = 0;
+      for (Halfedge_index h : run) {
+        const int a = p.wedge_at_source(h), b = p.wedge_at_target(h);
+        r.edges.emplace_back(a, b);
+        r.length += std::sqrt(CGAL::squared_distance(p.point(a), p.point(b)));
+      }
+      out.push_back(std::move(r));
+    }
+    return out;
+  }
 
   Developability_result operator()(const Patch_view& patch,
                                    const Developability_options& test) const {
@@ -254,7 +289,9 @@ class Arap_tester {
                                     Developability_result&) {
       Flattening start = flatten_lscm(p, g);
       if (!start.ok) return start;
-      return flatten_arap(p, g, std::move(start.uv), options, decision_monitor(p, g, test));
+      const std::vector<Run_target> r = runs(p);
+      return flatten_arap(p, g, std::move(start.uv), options, decision_monitor(p, g, test, r, run_tolerance),
+                          {}, run_length_weight, r);
     });
   }
 
@@ -266,7 +303,9 @@ class Arap_tester {
     return internal::run_tester(patch, test, name, bound_factor,
                                 [&](const Patch_view& p, const Patch_geometry& g,
                                     Developability_result&) {
-      return flatten_arap(p, g, start, options, decision_monitor(p, g, test));
+      const std::vector<Run_target> r = runs(p);
+      return flatten_arap(p, g, start, options, decision_monitor(p, g, test, r, run_tolerance), {},
+                          run_length_weight, r);
     });
   }
 };

@@ -258,18 +258,60 @@ struct Arap_options {
   double tolerance = 1e-6;
 };
 
+/// A length the flattening should give the segment between two wedges (a spring pulling the
+/// boundary of a piece to the length its seam partner has).
+struct Length_target {
+  int wedge_a, wedge_b;
+  double length;
+};
+
+/// A run of boundary edges (wedge pairs) that should together take `length`: the side of a
+/// seam segment, between two junctions, at its 3D length. The springs of its edges are re-aimed
+/// every iteration (each edge's target is its current length scaled by length / current run
+/// length), so the run reaches its length while its edges share the change.
+struct Run_target {
+  std::vector<std::pair<int, int>> edges;
+  double length;
+};
+
 /// Called with the layout before the first iteration and after each one; returning true stops
 /// the iterations there.
 using Flattening_monitor = std::function<bool(const std::vector<Eigen::Vector2d>& uv, std::size_t iteration)>;
 
 /// As-rigid-as-possible flattening with a free boundary, from `start` (e.g. flatten_lscm()).
+///
+/// `lengths`, when given, adds springs of stiffness `length_weight` (relative to the mean
+/// cotangent weight) that pull those wedge pairs to their target lengths; their directions are
+/// taken from the previous iteration, so the solve stays linear.
+/// `runs`, when given, adds such springs for every edge of every run, re-aimed each iteration
+/// at the run's length (Run_target).
 inline Flattening flatten_arap(const Patch_view& patch, const Patch_geometry& g,
                                std::vector<Eigen::Vector2d> start, const Arap_options& options = {},
-                               const Flattening_monitor& monitor = {}) {
+                               const Flattening_monitor& monitor = {},
+                               std::vector<Length_target> lengths = {},
+                               double length_weight = 0, const std::vector<Run_target>& runs = {}) {
+  std::vector<std::size_t> run_start;  // index in `lengths` of each run's first edge
+  for (const Run_target& r : runs) {
+    run_start.push_back(lengths.size());
+    for (const auto& [a, b] : r.edges) lengths.push_back({a, b, 0.0});
+  }
   Flattening out;
   const int n = static_cast<int>(patch.number_of_wedges());
   // Fix wedge 0 (translation); the local rotations fix the rest.
   std::vector<Eigen::Triplet<double>> t = internal::patch_laplacian_entries(patch, g);
+  double spring = 0;
+  if (!lengths.empty() && length_weight > 0) {
+    double mean = 0;
+    for (const auto& e : t)
+      if (e.row() == e.col()) mean += e.value();
+    spring = length_weight * mean / std::max<double>(1, static_cast<double>(n));
+    for (const Length_target& l : lengths) {
+      t.emplace_back(l.wedge_a, l.wedge_a, spring);
+      t.emplace_back(l.wedge_b, l.wedge_b, spring);
+      t.emplace_back(l.wedge_a, l.wedge_b, -spring);
+      t.emplace_back(l.wedge_b, l.wedge_a, -spring);
+    }
+  }
   std::vector<Eigen::Triplet<double>> reduced;
   reduced.reserve(t.size());
   for (const auto& e : t)
@@ -292,6 +334,29 @@ inline Flattening flatten_arap(const Patch_view& patch, const Patch_geometry& g,
   bool stop = monitor && monitor(uv, 0);
   for (std::size_t it = 0; it < options.iterations && n > 1 && !stop; ++it) {
     internal::arap_right_hand_side(patch, g, uv, bu, bv);
+    for (std::size_t r = 0; r < runs.size(); ++r) {  // re-aim the runs' springs
+      double current = 0;
+      for (std::size_t k = 0; k < runs[r].edges.size(); ++k) {
+        const Length_target& l = lengths[run_start[r] + k];
+        current += (uv[l.wedge_a] - uv[l.wedge_b]).norm();
+      }
+      const double scale = current > 0 ? runs[r].length / current : 1.0;
+      for (std::size_t k = 0; k < runs[r].edges.size(); ++k) {
+        Length_target& l = lengths[run_start[r] + k];
+        l.length = (uv[l.wedge_a] - uv[l.wedge_b]).norm() * scale;
+      }
+    }
+    for (const Length_target& l : lengths) {
+      if (spring == 0) break;
+      Eigen::Vector2d d = uv[l.wedge_a] - uv[l.wedge_b];
+      const double norm = d.norm();
+      if (!(norm > 0)) continue;
+      d *= spring * l.length / norm;
+      bu[l.wedge_a] += d.x();
+      bv[l.wedge_a] += d.y();
+      bu[l.wedge_b] -= d.x();
+      bv[l.wedge_b] -= d.y();
+    }
     rhs.col(0) = bu.tail(n - 1);
     rhs.col(1) = bv.tail(n - 1);
     for (const auto& [row, value] : column0) {
@@ -321,33 +386,21 @@ struct Lpfb_options {
   std::size_t interior_arap_iterations = 8;
 };
 
-/// The boundary of LPFB: interior angles θ_i at the n boundary wedges that stay closest (in
-/// the least-squares sense) to their 3D angle sums θ_i⁰ subject to the closed-path
-/// conditions Σθ_i = (n − 2)π and Σ l_j (cos φ_j, sin φ_j) = 0, with l_j the 3D edge lengths
-/// and φ_j the accumulated edge directions; solved by Newton steps with Lagrange multipliers.
-/// Returns the boundary wedges' 2D positions in loop order (`ok` false if it did not converge).
-inline Flattening lpfb_boundary(const Patch_view& patch, const Patch_geometry& g,
-                                const Lpfb_options& options = {}) {
-  Flattening out;
-  if (patch.boundary_loops().size() != 1) {
-    out.message = "LPFB needs a disc";
-    return out;
-  }
-  const auto& loop = patch.boundary_loops().front();
-  const std::size_t n = loop.size();
-  std::vector<int> wedge(n);
-  std::vector<double> length(n), target(n), theta(n);
-  for (std::size_t j = 0; j < n; ++j) {
-    wedge[j] = patch.wedge_at_source(loop[j]);  // edge j runs from wedge j to wedge j+1
-    length[j] = std::sqrt(CGAL::squared_distance(patch.point(wedge[j]),
-                                                 patch.point(patch.wedge_at_target(loop[j]))));
-  }
+namespace internal {
+
+// A closed polygon with edge lengths `length` (edge j from vertex j to vertex j+1) whose
+// interior angles θ stay closest, in the least-squares sense, to `target` subject to the
+// closed-path conditions Σθ = (n − 2)π and Σ l_j (cos φ_j, sin φ_j) = 0, φ_j the accumulated
+// edge directions; Newton steps with Lagrange multipliers. The vertices, counter-clockwise from
+// the origin, or an empty vector if it did not converge.
+inline std::vector<Eigen::Vector2d> close_polygon(const std::vector<double>& length,
+                                                  const std::vector<double>& target,
+                                                  std::size_t max_iterations) {
+  const std::size_t n = length.size();
+  std::vector<double> theta = target;
   double perimeter = 0;
-  for (std::size_t j = 0; j < n; ++j) {
-    target[j] = g.angle_sum[wedge[j]];
-    theta[j] = target[j];
-    perimeter += length[j];
-  }
+  for (double l : length) perimeter += l;
+  if (n < 3 || !(perimeter > 0)) return {};
   // Constraints c = (Σθ − (n−2)π, Σ l cos φ, Σ l sin φ); φ_0 = 0, φ_j = Σ_{i=1..j} (π − θ_i).
   std::vector<double> phi(n), suffix_sin(n + 1), suffix_cos(n + 1);
   auto evaluate = [&](Eigen::Vector3d& c) {
@@ -364,7 +417,7 @@ inline Flattening lpfb_boundary(const Patch_view& patch, const Patch_geometry& g
   Eigen::Vector3d c;
   evaluate(c);
   bool converged = c.norm() < 1e-13;
-  for (std::size_t it = 0; it < options.max_newton_iterations && !converged; ++it) {
+  for (std::size_t it = 0; it < max_iterations && !converged; ++it) {
     // Jacobian rows: ∂c0/∂θ_i = 1; for i ≥ 1, ∂c1/∂θ_i = Σ_{j≥i} l_j sin φ_j / P,
     // ∂c2/∂θ_i = −Σ_{j≥i} l_j cos φ_j / P (θ_0 only enters c0).
     suffix_sin[n] = suffix_cos[n] = 0;
@@ -373,8 +426,7 @@ inline Flattening lpfb_boundary(const Patch_view& patch, const Patch_geometry& g
       suffix_cos[j] = suffix_cos[j + 1] + length[j] * std::cos(phi[j]) / perimeter;
     }
     auto jacobian = [&](std::size_t i) {
-      return i == 0 ? Eigen::Vector3d(1, 0, 0)
-                    : Eigen::Vector3d(1, suffix_sin[i], -suffix_cos[i]);
+      return i == 0 ? Eigen::Vector3d(1, 0, 0) : Eigen::Vector3d(1, suffix_sin[i], -suffix_cos[i]);
     };
     // Minimise Σ (θ + Δ − θ⁰)² subject to J Δ = −c: Δ = −(θ − θ⁰) − Jᵀλ,
     // (J Jᵀ) λ = c − J (θ − θ⁰).
@@ -396,26 +448,60 @@ inline Flattening lpfb_boundary(const Patch_view& patch, const Patch_geometry& g
     evaluate(c);
     converged = c.norm() < 1e-12 || (largest < 1e-14 && c.norm() < 1e-9);
   }
-  if (!converged) {
+  if (!converged) return {};
+  // Walk the boundary: p_0 = 0, p_{j+1} = p_j + l_j (cos φ_j, sin φ_j).
+  std::vector<Eigen::Vector2d> vertices(n);
+  Eigen::Vector2d p(0, 0);
+  for (std::size_t j = 0; j < n; ++j) {
+    vertices[j] = p;
+    p += length[j] * Eigen::Vector2d(std::cos(phi[j]), std::sin(phi[j]));
+  }
+  return vertices;
+}
+
+}  // namespace internal
+
+/// The boundary of LPFB: interior angles θ_i at the n boundary wedges that stay closest (in
+/// the least-squares sense) to their 3D angle sums θ_i⁰ subject to the closed-path
+/// conditions Σθ_i = (n − 2)π and Σ l_j (cos φ_j, sin φ_j) = 0, with l_j the 3D edge lengths
+/// and φ_j the accumulated edge directions; solved by Newton steps with Lagrange multipliers.
+/// Returns the boundary wedges' 2D positions in loop order (`ok` false if it did not converge).
+inline Flattening lpfb_boundary(const Patch_view& patch, const Patch_geometry& g,
+                                const Lpfb_options& options = {}) {
+  Flattening out;
+  if (patch.boundary_loops().size() != 1) {
+    out.message = "LPFB needs a disc";
+    return out;
+  }
+  const auto& loop = patch.boundary_loops().front();
+  const std::size_t n = loop.size();
+  std::vector<int> wedge(n);
+  std::vector<double> length(n), target(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    wedge[j] = patch.wedge_at_source(loop[j]);  // edge j runs from wedge j to wedge j+1
+    length[j] = std::sqrt(CGAL::squared_distance(patch.point(wedge[j]),
+                                                 patch.point(patch.wedge_at_target(loop[j]))));
+    target[j] = g.angle_sum[wedge[j]];
+  }
+  const std::vector<Eigen::Vector2d> polygon =
+      internal::close_polygon(length, target, options.max_newton_iterations);
+  if (polygon.empty()) {
     out.message = "LPFB boundary did not converge";
     return out;
   }
-  // Walk the boundary: p_0 = 0, p_{j+1} = p_j + l_j (cos φ_j, sin φ_j).
   out.uv.assign(patch.number_of_wedges(), Eigen::Vector2d(std::nan(""), std::nan("")));
-  Eigen::Vector2d p(0, 0);
-  for (std::size_t j = 0; j < n; ++j) {
-    out.uv[wedge[j]] = p;
-    p += length[j] * Eigen::Vector2d(std::cos(phi[j]), std::sin(phi[j]));
-  }
+  for (std::size_t j = 0; j < n; ++j) out.uv[wedge[j]] = polygon[j];
   out.ok = true;
   return out;
 }
 
 /// The interior of a disc with its boundary wedges fixed at `boundary` (other entries
-/// ignored): harmonic (cotangent weights), then `arap_iterations` of fixed-boundary ARAP.
+/// ignored): harmonic (cotangent weights), or the interior of `start` when given, then
+/// `arap_iterations` of fixed-boundary ARAP.
 inline Flattening flatten_interior(const Patch_view& patch, const Patch_geometry& g,
                                    const std::vector<Eigen::Vector2d>& boundary,
-                                   std::size_t arap_iterations) {
+                                   std::size_t arap_iterations,
+                                   const std::vector<Eigen::Vector2d>* start = nullptr) {
   Flattening out;
   const int n = static_cast<int>(patch.number_of_wedges());
   std::vector<char> fixed(n, 0);
@@ -458,7 +544,12 @@ inline Flattening flatten_interior(const Patch_view& patch, const Patch_geometry
     for (int i = 0; i < n; ++i)
       if (free_index[i] >= 0) out.uv[i] = Eigen::Vector2d(su[free_index[i]], sv[free_index[i]]);
   };
-  solve(fixed_u, fixed_v);
+  if (start && start->size() == static_cast<std::size_t>(n)) {
+    for (int i = 0; i < n; ++i)
+      if (free_index[i] >= 0) out.uv[i] = (*start)[i];
+  } else {
+    solve(fixed_u, fixed_v);
+  }
   Eigen::VectorXd bu, bv;
   for (std::size_t it = 0; it < arap_iterations; ++it) {
     internal::arap_right_hand_side(patch, g, out.uv, bu, bv);

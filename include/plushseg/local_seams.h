@@ -302,23 +302,15 @@ std::pair<std::vector<Edge_index>, const char*> split_patch(const Patch_view& vi
   return {internal::cut_between(view, side), "halves"};
 }
 
-/// Tests every patch of the seam set and splits the failing ones until all pass (see the file
-/// comment). `seams` and `seam_vertices` gain the local seams and disc cuts.
-/// \throw Topology_error if a patch cannot be made a disc.
+/// The loop of generate_local_seams() on the given face sets (each a union of components of
+/// the mesh cut along `seams`): each is made a disc, tested, and split until its parts pass.
+/// Adds the passing pieces, and the counts, to `result`. `total_faces` scales the progress.
 template <class Tester, class EdgeWeightMap>
-Local_seam_result generate_local_seams(const Surface_mesh& mesh, Seam_edge_map seams,
-                                       Seam_vertex_map seam_vertices, EdgeWeightMap weights,
-                                       const Tester& tester, const Local_seam_options& options = {},
-                                       const Progress_callback& progress = {}) {
+void develop_patches(const Surface_mesh& mesh, Seam_edge_map seams, Seam_vertex_map seam_vertices,
+                     EdgeWeightMap weights, const Tester& tester, const Local_seam_options& options,
+                     std::deque<std::vector<Face_index>> queue, Local_seam_result& result,
+                     const Progress_callback& progress = {}, double total_faces = 0) {
   PLUSHSEG_REQUIRE_DEVELOPABILITY_TESTER(Tester);
-  Local_seam_result result;
-  update_seam_vertices(mesh, seams, seam_vertices);
-  std::vector<std::size_t> patch_of(mesh.number_of_faces());
-  const std::size_t count = label_patches(mesh, seams, CGAL::make_property_map(patch_of));
-  std::deque<std::vector<Face_index>> queue;
-  for (auto& faces : faces_by_patch(mesh, CGAL::make_property_map(patch_of), count))
-    queue.push_back(std::move(faces));
-  const double total_faces = static_cast<double>(mesh.number_of_faces());
   double done_faces = 0;
   while (!queue.empty()) {
     std::vector<Face_index> faces = std::move(queue.front());
@@ -352,7 +344,7 @@ Local_seam_result generate_local_seams(const Surface_mesh& mesh, Seam_edge_map s
       out.area = Patch_geometry(view).total_area;
       result.patches.push_back(std::move(out));
       done_faces += static_cast<double>(faces.size());
-      internal::report_progress(progress, "local seams", done_faces / total_faces);
+      if (total_faces > 0) internal::report_progress(progress, "local seams", done_faces / total_faces);
       continue;
     }
     if (faces.size() < 2)
@@ -381,8 +373,12 @@ Local_seam_result generate_local_seams(const Surface_mesh& mesh, Seam_edge_map s
       queue.push_back(std::move(part_faces));
     }
   }
-  // Number the patches by their lowest face, whatever order the splits came in.
-  for (Flattened_patch& p : result.patches) {
+}
+
+/// Puts pieces in a canonical order: faces ascending within a piece, pieces by their lowest
+/// face, whatever order the splits came in.
+inline void sort_pieces(std::vector<Flattened_patch>& pieces) {
+  for (Flattened_patch& p : pieces) {
     std::vector<std::size_t> order(p.faces.size());
     std::iota(order.begin(), order.end(), std::size_t(0));
     std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return p.faces[a] < p.faces[b]; });
@@ -395,8 +391,29 @@ Local_seam_result generate_local_seams(const Surface_mesh& mesh, Seam_edge_map s
     p.faces = std::move(faces);
     p.corner_wedges = std::move(corners);
   }
-  std::sort(result.patches.begin(), result.patches.end(),
+  std::sort(pieces.begin(), pieces.end(),
             [](const Flattened_patch& a, const Flattened_patch& b) { return a.faces.front() < b.faces.front(); });
+}
+
+/// Tests every patch of the seam set and splits the failing ones until all pass (see the file
+/// comment). `seams` and `seam_vertices` gain the local seams and disc cuts.
+/// \throw Topology_error if a patch cannot be made a disc.
+template <class Tester, class EdgeWeightMap>
+Local_seam_result generate_local_seams(const Surface_mesh& mesh, Seam_edge_map seams,
+                                       Seam_vertex_map seam_vertices, EdgeWeightMap weights,
+                                       const Tester& tester, const Local_seam_options& options = {},
+                                       const Progress_callback& progress = {}) {
+  PLUSHSEG_REQUIRE_DEVELOPABILITY_TESTER(Tester);
+  Local_seam_result result;
+  update_seam_vertices(mesh, seams, seam_vertices);
+  std::vector<std::size_t> patch_of(mesh.number_of_faces());
+  const std::size_t count = label_patches(mesh, seams, CGAL::make_property_map(patch_of));
+  std::deque<std::vector<Face_index>> queue;
+  for (auto& faces : faces_by_patch(mesh, CGAL::make_property_map(patch_of), count))
+    queue.push_back(std::move(faces));
+  develop_patches(mesh, seams, seam_vertices, weights, tester, options, std::move(queue), result,
+                  progress, static_cast<double>(mesh.number_of_faces()));
+  sort_pieces(result.patches);
   internal::report_progress(progress, "local seams", 1.0);
   return result;
 }

@@ -10,6 +10,7 @@
 #include <plushseg/types.h>
 
 #include <CGAL/boost/graph/Seam_mesh.h>
+#include <CGAL/boost/graph/iterator.h>
 
 #include <array>
 #include <cstddef>
@@ -92,6 +93,19 @@ class Patch_view {
         boundary_[i][k] = get(seams, mesh.edge(h)) || mesh.is_border(mesh.opposite(h));
       }
     }
+    // Junctions on the boundary: vertices where the seams (and the mesh border) do not just
+    // pass through, i.e. where their valence is not 2.
+    junction_.resize(faces_.size());
+    for (std::size_t i = 0; i < faces_.size(); ++i)
+      for (int k = 0; k < 3; ++k) {
+        junction_[i][k] = 0;
+        if (!boundary_[i][k]) continue;
+        const Vertex_index v = mesh.source(halfedges_[i][k]);
+        int valence = 0;
+        for (Halfedge_index g : CGAL::halfedges_around_target(mesh.halfedge(v), mesh))
+          valence += get(seams, mesh.edge(g)) || mesh.is_border(mesh.edge(g));
+        junction_[i][k] = valence != 2;
+      }
     for (std::size_t key : used_keys) wedge_of[key] = -1;
     // Boundary halfedges and interior edges.
     std::size_t boundary_count = 0;
@@ -169,6 +183,31 @@ class Patch_view {
     return boundary_[i][corner_of(i, h)] != 0;
   }
 
+  /// The boundary cut at junctions: runs of consecutive boundary halfedges, each the side of
+  /// one seam segment (a loop through no junction is one run).
+  std::vector<std::vector<Halfedge_index>> boundary_runs() const {
+    std::vector<std::vector<Halfedge_index>> runs;
+    for (const auto& loop : loops_) {
+      std::size_t first = 0;
+      while (first < loop.size() && !starts_at_junction(loop[first])) ++first;
+      if (first == loop.size()) {
+        runs.push_back(loop);
+        continue;
+      }
+      for (std::size_t i = 0; i < loop.size(); ++i) {
+        const Halfedge_index h = loop[(first + i) % loop.size()];
+        if (i == 0 || starts_at_junction(h)) runs.emplace_back();
+        runs.back().push_back(h);
+      }
+    }
+    return runs;
+  }
+  /// Whether a boundary halfedge of the patch starts at a junction of the seams.
+  bool starts_at_junction(Halfedge_index h) const {
+    const int i = local_face(mesh_->face(h));
+    return junction_[i][corner_of(i, h)] != 0;
+  }
+
   long euler_characteristic() const {
     return static_cast<long>(wedge_vertex_.size()) - static_cast<long>(edge_count_) +
            static_cast<long>(faces_.size());
@@ -192,6 +231,7 @@ class Patch_view {
   std::vector<std::array<Halfedge_index, 3>> halfedges_;
   std::vector<std::array<int, 3>> wedges_;
   std::vector<std::array<char, 3>> boundary_;
+  std::vector<std::array<char, 3>> junction_;  // boundary halfedge starts at a junction
   std::vector<Vertex_index> wedge_vertex_;
   std::vector<Interior_edge> interior_;
   std::vector<std::vector<Halfedge_index>> loops_;

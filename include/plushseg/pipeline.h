@@ -19,6 +19,7 @@
 #include <plushseg/constraint_seams.h>
 #include <plushseg/curvature.h>
 #include <plushseg/edge_weight.h>
+#include <plushseg/final_flattening.h>
 #include <plushseg/local_seams.h>
 #include <plushseg/errors.h>
 #include <plushseg/mesh_preparation.h>
@@ -217,6 +218,10 @@ struct Developable_patch_options {
   Tester_kind tester = Tester_kind::arap;
   Lpfb_options lpfb;
   Arap_options arap;
+  /// Arap_tester::run_length_weight: seams at their 3D length, so that both sides of every
+  /// seam can be sewn together (issue 5). 0 leaves boundary lengths free (more freedom, fewer
+  /// pieces, but seam sides that disagree by several percent).
+  double arap_run_length_weight = 5;
 };
 
 /// Stages 5–7 after generate_structural_seams(): every patch made a disc, tested, and split
@@ -246,6 +251,7 @@ inline Local_seam_result generate_developable_patches(Prepared_mesh& prepared,
   } else {
     Arap_tester tester;
     tester.options = options.arap;
+    tester.run_length_weight = options.arap_run_length_weight;
     result = generate_local_seams(mesh, seams, seam_vertices, weight, tester, local, progress);
   }
   auto patch = mesh.add_property_map<Face_index, std::size_t>("f:patch", 0).first;
@@ -298,12 +304,46 @@ inline Seam_removal_result remove_unneeded_seams(Prepared_mesh& prepared, Struct
   } else {
     Arap_tester tester;
     tester.options = patch_options.arap;
+    tester.run_length_weight = patch_options.arap_run_length_weight;
     result = run(tester);
   }
   auto patch = mesh.add_property_map<Face_index, std::size_t>("f:patch", 0).first;
   for (std::size_t p = 0; p < result.pieces.size(); ++p)
     for (Face_index f : result.pieces[p].faces) patch[f] = p;
   timer.lap("seam removal");
+  return result;
+}
+
+/// Stage 10 after remove_unneeded_seams(): pieces relaxed, both sides of every seam brought to
+/// one length (splitting pieces that cannot follow, see finalize_pieces()), with the same
+/// tester and threshold. Updates "e:seam", "v:seam" and "f:patch".
+inline Final_flattening_result finalize_flattening(Prepared_mesh& prepared, Structural_seams& structural,
+                                                   std::vector<Flattened_patch>& pieces,
+                                                   const Developable_patch_options& patch_options,
+                                                   Final_flattening_options options = {}) {
+  Surface_mesh& mesh = prepared.mesh;
+  internal::Stage_timer timer(structural.timings);
+  auto seams = mesh.add_property_map<Edge_index, bool>("e:seam", false).first;
+  auto seam_vertices = mesh.add_property_map<Vertex_index, bool>("v:seam", false).first;
+  const auto weight = mesh.add_property_map<Edge_index, double>("e:weight", 1.0).first;
+  options.test = patch_options.local.test;
+  options.test.threshold *= 1 - 1e-6;  // as in generate_developable_patches()
+  options.local = patch_options.local;
+  Final_flattening_result result;
+  if (patch_options.tester == Tester_kind::lpfb) {
+    Lpfb_tester tester;
+    tester.options = patch_options.lpfb;
+    result = finalize_pieces(mesh, seams, seam_vertices, weight, pieces, tester, options);
+  } else {
+    Arap_tester tester;
+    tester.options = patch_options.arap;
+    tester.run_length_weight = patch_options.arap_run_length_weight;
+    result = finalize_pieces(mesh, seams, seam_vertices, weight, pieces, tester, options);
+  }
+  auto patch = mesh.add_property_map<Face_index, std::size_t>("f:patch", 0).first;
+  for (std::size_t p = 0; p < pieces.size(); ++p)
+    for (Face_index f : pieces[p].faces) patch[f] = p;
+  timer.lap("final flattening");
   return result;
 }
 

@@ -1,0 +1,255 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// Stage 10 of DESIGN.md: the final flattening. Fabric sewn along a seam puckers unless both
+// sides have the same length; plushseg makes every side of every seam segment (the run of a
+// piece's outline between two junctions) as long in the plane as it is on the model, so both
+// sides agree without the pieces having to agree with each other. The ARAP tester already
+// pulls every run to its 3D length and passes a layout only within 0.2 % of it
+// (Arap_tester::run_length_weight); here each piece is flattened once more, to convergence,
+// with the runs of the final seams (merges join runs, and local seams split their neighbours'
+// runs). A piece that then leaves h, flips a face or crosses its own outline keeps its layout if
+// that is within half the allowed mismatch; otherwise finalize_pieces() splits it until its parts
+// follow (a single triangle always does: its sides at their 3D lengths are its 3D shape).
+#pragma once
+
+#include <plushseg/developability.h>
+#include <plushseg/flattening.h>
+#include <plushseg/local_seams.h>
+#include <plushseg/patch_view.h>
+#include <plushseg/seam_graph.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace plushseg {
+
+struct Final_flattening_options {
+  Developability_options test;
+  /// ARAP iterations with every run pulled to its 3D length.
+  std::size_t interior_iterations = 100;
+  /// Stiffness of the run springs, relative to the mean cotangent weight.
+  double length_weight = 20;
+  /// finalize_pieces(): the two sides of every seam must agree to this (relative).
+  double max_mismatch = 0.005;
+  /// finalize_pieces(): how many times pieces that cannot follow are split.
+  std::size_t max_split_rounds = 12;
+  /// finalize_pieces(): how the split parts are tested and split further.
+  Local_seam_options local;
+};
+
+struct Final_flattening_result {
+  std::size_t split_rounds = 0;   ///< rounds of splitting pieces that could not follow
+  std::size_t split_pieces = 0;   ///< pieces split so
+  std::size_t equalised_pieces = 0;
+  std::size_t kept_pieces = 0;  ///< equalising would have failed the test: left as they were
+  /// Over all seam segments: max |L₁ − L₂| / ((L₁ + L₂)/2) of the two sides' 2D lengths,
+  /// before and after.
+  double worst_mismatch_before = 0;
+  double worst_mismatch_after = 0;
+  double worst_delta = 0;
+};
+
+namespace internal {
+
+// The 2D length of every patch-side boundary halfedge of every piece (NaN elsewhere), and the
+// worst relative mismatch across seam edges.
+inline std::vector<double> boundary_lengths(const Surface_mesh& mesh, Seam_edge_map seams,
+                                            Seam_vertex_map seam_vertices,
+                                            const std::vector<Flattened_patch>& pieces) {
+  std::vector<double> length(mesh.number_of_halfedges(), std::numeric_limits<double>::quiet_NaN());
+  for (const Flattened_patch& p : pieces) {
+    const Patch_view view(mesh, seams, seam_vertices, p.faces);
+    for (const auto& loop : view.boundary_loops())
+      for (Halfedge_index h : loop)
+        length[h] = (p.uv[view.wedge_at_source(h)] - p.uv[view.wedge_at_target(h)]).norm();
+  }
+  return length;
+}
+
+inline double worst_seam_mismatch(const Surface_mesh& mesh, Seam_edge_map seams,
+                                  const std::vector<double>& length) {
+  double worst = 0;
+  for (const auto& segment : extract_seam_segments(mesh, seams)) {
+    double a = 0, b = 0;
+    for (Halfedge_index h : segment.halfedges) {
+      a += length[h];
+      b += length[mesh.opposite(h)];
+    }
+    if (std::isnan(a) || std::isnan(b) || !(a + b > 0)) continue;
+    worst = std::max(worst, std::abs(a - b) / ((a + b) / 2));
+  }
+  return worst;
+}
+
+}  // namespace internal
+
+/// Equalises the two sides of every seam across `pieces` (a passing flattening each, from
+/// remove_seams() or generate_local_seams()), in place. `seams` must be the seams that cut
+/// the mesh into exactly those pieces.
+/// `failed`, when given, receives per piece the area change of every face in its failed
+/// attempt (empty for a piece that was equalised), for split_patch().
+inline Final_flattening_result equalize_seam_lengths(const Surface_mesh& mesh, Seam_edge_map seams,
+                                                     Seam_vertex_map seam_vertices,
+                                                     std::vector<Flattened_patch>& pieces,
+                                                     const Final_flattening_options& options = {},
+                                                     std::vector<Developability_result>* failed = nullptr) {
+  if (failed) failed->assign(pieces.size(), Developability_result());
+  Final_flattening_result result;
+  const std::vector<double> before = internal::boundary_lengths(mesh, seams, seam_vertices, pieces);
+  result.worst_mismatch_before = internal::worst_seam_mismatch(mesh, seams, before);
+  for (std::size_t k = 0; k < pieces.size(); ++k) {
+    Flattened_patch& p = pieces[k];
+    const Patch_view view(mesh, seams, seam_vertices, p.faces);
+    const Patch_geometry g(view);
+    // Every side of every seam segment at its 3D length.
+    std::vector<Run_target> runs;
+    for (const auto& run : view.boundary_runs()) {
+      Run_target r;
+      r.length = 0;
+      for (Halfedge_index h : run) {
+        const int a = view.wedge_at_source(h), b = view.wedge_at_target(h);
+        r.edges.emplace_back(a, b);
+        r.length += std::sqrt(CGAL::squared_distance(view.point(a), view.point(b)));
+      }
+      runs.push_back(std::move(r));
+    }
+    auto run_error = [&runs](const std::vector<Eigen::Vector2d>& uv) {
+      double worst = 0;
+      for (const Run_target& r : runs) {
+        double current = 0;
+        for (const auto& [a, b] : r.edges) current += (uv[a] - uv[b]).norm();
+        worst = std::max(worst, std::abs(current - r.length) / r.length);
+      }
+      return worst;
+    };
+    Arap_options arap;
+    arap.iterations = options.interior_iterations;
+    arap.tolerance = 1e-9;
+    Flattening flat = flatten_arap(view, g, p.uv, arap, {}, {}, options.length_weight, runs);
+    Developability_result check;
+    if (flat.ok) {
+      check.uv = std::move(flat.uv);
+      measure_flattening(view, g, options.test, check);
+    }
+    if (flat.ok && check.passes && run_error(check.uv) <= run_error(p.uv)) {
+      p.uv = std::move(check.uv);
+      p.delta = check.delta;
+      ++result.equalised_pieces;
+      continue;
+    }
+    // The layout it has may already be close enough.
+    if (run_error(p.uv) <= options.max_mismatch / 2) {
+      ++result.kept_pieces;
+      continue;
+    }
+    ++result.kept_pieces;
+    if (failed) {
+      if (!flat.ok) {  // no field from the attempt: use the piece's own
+        check = Developability_result();
+        check.uv = p.uv;
+        measure_flattening(view, g, options.test, check);
+      }
+      (*failed)[k] = std::move(check);
+    }
+  }
+  const std::vector<double> after = internal::boundary_lengths(mesh, seams, seam_vertices, pieces);
+  result.worst_mismatch_after = internal::worst_seam_mismatch(mesh, seams, after);
+  for (const Flattened_patch& p : pieces) result.worst_delta = std::max(result.worst_delta, p.delta);
+  return result;
+}
+
+namespace internal {
+
+// Relative mismatch of every seam segment's two sides, with the pieces on them.
+struct Segment_mismatch {
+  double mismatch;
+  int piece_a, piece_b;
+};
+
+inline std::vector<Segment_mismatch> segment_mismatches(const Surface_mesh& mesh, Seam_edge_map seams,
+                                                        Seam_vertex_map seam_vertices,
+                                                        const std::vector<Flattened_patch>& pieces) {
+  const std::vector<double> length = boundary_lengths(mesh, seams, seam_vertices, pieces);
+  std::vector<int> piece_of(mesh.number_of_faces(), -1);
+  for (std::size_t k = 0; k < pieces.size(); ++k)
+    for (Face_index f : pieces[k].faces) piece_of[f] = static_cast<int>(k);
+  std::vector<Segment_mismatch> out;
+  for (const auto& segment : extract_seam_segments(mesh, seams)) {
+    double a = 0, b = 0;
+    for (Halfedge_index h : segment.halfedges) {
+      a += length[h];
+      b += length[mesh.opposite(h)];
+    }
+    const Halfedge_index h0 = segment.halfedges.front();
+    if (std::isnan(a) || std::isnan(b) || !(a + b > 0)) continue;
+    out.push_back({std::abs(a - b) / ((a + b) / 2), piece_of[mesh.face(h0)],
+                   piece_of[mesh.face(mesh.opposite(h0))]});
+  }
+  return out;
+}
+
+}  // namespace internal
+
+/// Stage 10 as a whole: equalize_seam_lengths(), and where a piece cannot follow its partners
+/// (equalising would take it past h, flip a face or cross its outline) and a seam stays longer
+/// on one side than `max_mismatch`, that piece is split (split_patch(): along an isoline of the
+/// area change its equalised attempt had, else a chord) and its parts are tested and split
+/// further like local seams; then again, up to `max_split_rounds` times. Smaller pieces follow
+/// more easily; a piece that is a single triangle cannot change its lengths at all, so the
+/// loop may end with a mismatch, which the result reports. `seams` and `seam_vertices` gain
+/// the cuts.
+template <class Tester, class EdgeWeightMap>
+Final_flattening_result finalize_pieces(const Surface_mesh& mesh, Seam_edge_map seams,
+                                        Seam_vertex_map seam_vertices, EdgeWeightMap weights,
+                                        std::vector<Flattened_patch>& pieces, const Tester& tester,
+                                        const Final_flattening_options& options = {}) {
+  Final_flattening_result total;
+  Local_seam_options local = options.local;
+  local.test = options.test;
+  for (std::size_t round = 0;; ++round) {
+    std::vector<Developability_result> failed;
+    const Final_flattening_result r = equalize_seam_lengths(mesh, seams, seam_vertices, pieces, options, &failed);
+    if (round == 0) total.worst_mismatch_before = r.worst_mismatch_before;
+    total.equalised_pieces = r.equalised_pieces;
+    total.kept_pieces = r.kept_pieces;
+    total.worst_mismatch_after = r.worst_mismatch_after;
+    total.worst_delta = r.worst_delta;
+    if (r.worst_mismatch_after <= options.max_mismatch || round >= options.max_split_rounds) break;
+    // The pieces that could not take their seams' lengths.
+    std::vector<char> split(pieces.size(), 0);
+    for (std::size_t p = 0; p < pieces.size(); ++p)
+      split[p] = !failed[p].face_area_change.empty() && pieces[p].faces.size() > 1;
+    std::deque<std::vector<Face_index>> parts;
+    std::vector<Flattened_patch> kept;
+    for (std::size_t k = 0; k < pieces.size(); ++k) {
+      if (!split[k]) {
+        kept.push_back(std::move(pieces[k]));
+        continue;
+      }
+      const Patch_view view(mesh, seams, seam_vertices, pieces[k].faces);
+      const auto [cut, kind] = split_patch(view, failed[k], weights, local);
+      (void)kind;
+      for (Edge_index e : cut) set_seam(mesh, seams, seam_vertices, e, true);
+      std::vector<char> all(view.number_of_faces(), 1);
+      const Patch_view cut_view(mesh, seams, seam_vertices, pieces[k].faces);
+      for (const auto& part : internal::components_within(cut_view, all)) {
+        std::vector<Face_index> faces;
+        for (int f : part) faces.push_back(pieces[k].faces[f]);
+        std::sort(faces.begin(), faces.end());
+        parts.push_back(std::move(faces));
+      }
+      ++total.split_pieces;
+    }
+    if (parts.empty()) break;
+    ++total.split_rounds;
+    Local_seam_result developed;
+    develop_patches(mesh, seams, seam_vertices, weights, tester, local, std::move(parts), developed);
+    for (Flattened_patch& p : developed.patches) kept.push_back(std::move(p));
+    pieces = std::move(kept);
+    sort_pieces(pieces);
+  }
+  return total;
+}
+
+}  // namespace plushseg
