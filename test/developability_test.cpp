@@ -300,3 +300,83 @@ TEST(LocalSeams, EveryPieceOfADataMeshPassesAndIsADisc) {
   ASSERT_EQ(r2.patches.size(), r.patches.size());
   for (std::size_t k = 0; k < r.patches.size(); ++k) EXPECT_EQ(r2.patches[k].faces, r.patches[k].faces);
 }
+
+namespace {
+
+// The edge between grid points (i, j) and (k, l) of a make_grid mesh with points (i, j, 0).
+Edge_index grid_edge(const Surface_mesh& mesh, int i, int j, int k, int l) {
+  Vertex_index a, b;
+  for (Vertex_index v : mesh.vertices()) {
+    if (mesh.point(v) == Point_3(i, j, 0)) a = v;
+    if (mesh.point(v) == Point_3(k, l, 0)) b = v;
+  }
+  const auto [h, found] = CGAL::halfedge(a, b, mesh);
+  EXPECT_TRUE(found) << i << "," << j << " - " << k << "," << l;
+  return mesh.edge(h);
+}
+
+}  // namespace
+
+TEST(LocalSeams, ASnappedZigzagCutIsSmoothedOntoTheStraightRow) {
+  Surface_mesh grid;
+  CGAL::make_grid(8, 8, grid, [](std::size_t i, std::size_t j) { return Point_3(double(i), double(j), 0); }, true);
+  Patch_fixture f(std::move(grid));
+  // A cut across the grid from (0, 4) to (8, 4), stepping up to row 5 and back: 14 edges.
+  std::vector<Edge_index> zigzag;
+  for (int i = 0; i < 6; i += 2) {
+    zigzag.push_back(grid_edge(f.mesh, i, 4, i + 1, 4));
+    zigzag.push_back(grid_edge(f.mesh, i + 1, 4, i + 1, 5));
+    zigzag.push_back(grid_edge(f.mesh, i + 1, 5, i + 2, 5));
+    zigzag.push_back(grid_edge(f.mesh, i + 2, 5, i + 2, 4));
+  }
+  zigzag.push_back(grid_edge(f.mesh, 6, 4, 7, 4));
+  zigzag.push_back(grid_edge(f.mesh, 7, 4, 8, 4));
+  const std::vector<Edge_index> smooth = internal::smooth_cut(f.view(), zigzag, f.weight, 2);
+  // The cheapest path between the same ends is the row itself: 8 unit edges at y = 4.
+  ASSERT_EQ(smooth.size(), 8u);
+  for (Edge_index e : smooth)
+    for (int k = 0; k < 2; ++k) EXPECT_EQ(f.mesh.point(f.mesh.vertex(e, k)).y(), 4.0);
+  // With no room (0 rings) it stays as it was.
+  EXPECT_EQ(internal::smooth_cut(f.view(), zigzag, f.weight, 0).size(), zigzag.size());
+}
+
+TEST(SeamStraightening, PiecesStayAPassingPartitionAndSeamsGetCheaper) {
+  Prepared_mesh prepared = load_mesh(test::data_path("triceratops.off"));
+  Structural_seams structural = generate_structural_seams(prepared);
+  Developable_patch_options options;
+  Local_seam_result developable = generate_developable_patches(prepared, structural, options);
+  std::vector<Flattened_patch> pieces =
+      remove_unneeded_seams(prepared, structural, std::move(developable), options).pieces;
+  Surface_mesh& mesh = prepared.mesh;
+  auto seams = mesh.property_map<Edge_index, bool>("e:seam").first;
+  auto hard = mesh.property_map<Edge_index, bool>("e:hard_seam").first;
+  const auto weight = mesh.property_map<Edge_index, double>("e:weight").first;
+  auto total_weight = [&] {
+    double w = 0;
+    for (Edge_index e : mesh.edges()) w += seams[e] ? weight[e] : 0;
+    return w;
+  };
+  const std::size_t count = pieces.size();
+  const double before = total_weight();
+  std::vector<Edge_index> hard_edges;
+  for (Edge_index e : mesh.edges())
+    if (hard[e]) hard_edges.push_back(e);
+  const Seam_straightening_result r = straighten_piece_seams(prepared, structural, pieces, options);
+  EXPECT_GT(r.straightened, 0u);
+  EXPECT_LE(r.straightened, r.tried);
+  EXPECT_LT(r.cost_after, r.cost_before);
+  EXPECT_NEAR(total_weight(), before - (r.cost_before - r.cost_after), 1e-9 * before);
+  EXPECT_EQ(pieces.size(), count);
+  for (Edge_index e : hard_edges) EXPECT_TRUE(seams[e]);
+  // Every face in exactly one piece; every piece a disc that passes h.
+  std::vector<int> owner(mesh.number_of_faces(), 0);
+  for (const Flattened_patch& p : pieces)
+    for (Face_index f : p.faces) ++owner[f];
+  for (int n : owner) EXPECT_EQ(n, 1);
+  auto seam_vertices = mesh.property_map<Vertex_index, bool>("v:seam").first;
+  const Pattern_check check = check_patterns(mesh, seams, seam_vertices, pieces);
+  EXPECT_EQ(check.flipped_faces, 0u);
+  EXPECT_EQ(check.self_overlapping_pieces, 0u);
+  EXPECT_LE(check.worst_delta, options.local.test.threshold);
+  for (const Flattened_patch& p : pieces) EXPECT_TRUE(Patch_view(mesh, seams, seam_vertices, p.faces).is_disc());
+}

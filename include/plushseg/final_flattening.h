@@ -252,4 +252,31 @@ Final_flattening_result finalize_pieces(const Surface_mesh& mesh, Seam_edge_map 
   return total;
 }
 
+/// What the pieces a user will cut must be, checked on the final layouts: no flipped face, no
+/// piece whose outline crosses itself, both sides of every seam of one length.
+struct Pattern_check {
+  std::size_t flipped_faces = 0;
+  std::size_t self_overlapping_pieces = 0;
+  double worst_seam_mismatch = 0;  ///< max over seam segments of |L₁ − L₂| / mean
+  double worst_delta = 0;
+};
+
+inline Pattern_check check_patterns(const Surface_mesh& mesh, Seam_edge_map seams, Seam_vertex_map seam_vertices,
+                                    const std::vector<Flattened_patch>& pieces) {
+  Pattern_check check;
+  for (const Flattened_patch& p : pieces) {
+    const Patch_view view(mesh, seams, seam_vertices, p.faces);
+    for (std::size_t f = 0; f < view.number_of_faces(); ++f) {
+      const auto& w = view.wedges(f);
+      const Eigen::Vector2d a = p.uv[w[1]] - p.uv[w[0]], b = p.uv[w[2]] - p.uv[w[0]];
+      check.flipped_faces += !(a.x() * b.y() - a.y() * b.x() > 0);
+    }
+    check.self_overlapping_pieces += count_boundary_overlaps(view, p.uv) > 0;
+    check.worst_delta = std::max(check.worst_delta, p.delta);
+  }
+  const std::vector<double> length = internal::boundary_lengths(mesh, seams, seam_vertices, pieces);
+  check.worst_seam_mismatch = internal::worst_seam_mismatch(mesh, seams, length);
+  return check;
+}
+
 }  // namespace plushseg

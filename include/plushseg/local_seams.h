@@ -11,6 +11,7 @@
 #pragma once
 
 #include <plushseg/developability.h>
+#include <plushseg/internal/cheapest_path.h>
 #include <plushseg/internal/graph_search.h>
 #include <plushseg/patches.h>
 #include <plushseg/progress.h>
@@ -31,6 +32,9 @@ struct Local_seam_options {
   double min_part_fraction = 0.1;
   /// Isoline levels tried, as quantiles of the face area change (by face count).
   std::vector<double> quantiles = {0.5, 0.35, 0.65, 0.2, 0.8};
+  /// An isoline cut is smoothed onto the cheapest path under W within this many face rings of
+  /// it (internal::smooth_cut()); 0 keeps the zigzag of the snapped isoline.
+  std::size_t smoothing_rings = 2;
 };
 
 /// A patch that passed, with its flattening: uv per wedge, and per face the wedges of its
@@ -95,6 +99,88 @@ inline std::vector<Edge_index> cut_between(const Patch_view& view, const std::ve
   for (const auto& e : view.interior_edges())
     if (side[e.face_a] != side[e.face_b]) cut.push_back(e.edge);
   return cut;
+}
+
+// An isoline cut snapped to mesh edges zigzags from face to face. Each of its paths between
+// two ends (on the patch boundary, or where paths meet) is replaced by the cheapest path under
+// W between the same ends, through the patch's interior within `rings` face rings of the old
+// path, if that is cheaper. Closed loops stay.
+template <class EdgeWeightMap>
+std::vector<Edge_index> smooth_cut(const Patch_view& view, const std::vector<Edge_index>& cut, EdgeWeightMap weights,
+                                   std::size_t rings) {
+  const Surface_mesh& mesh = view.mesh();
+  std::vector<char> interior(mesh.number_of_edges(), 0), in_cut(mesh.number_of_edges(), 0);
+  for (const auto& e : view.interior_edges()) interior[e.edge] = 1;
+  std::vector<int> degree(mesh.number_of_vertices(), 0);
+  for (Edge_index e : cut) {
+    in_cut[e] = 1;
+    ++degree[mesh.vertex(e, 0)];
+    ++degree[mesh.vertex(e, 1)];
+  }
+  auto inside = [&](Vertex_index v) {  // all around v inside the patch, off its boundary
+    for (Halfedge_index h : CGAL::halfedges_around_target(mesh.halfedge(v), mesh))
+      if (!interior[mesh.edge(h)]) return false;
+    return true;
+  };
+  auto is_end = [&](Vertex_index v) { return degree[v] != 2 || !inside(v); };
+  // The cut's paths, walked from their ends.
+  std::vector<char> walked(mesh.number_of_edges(), 0);
+  std::vector<std::vector<Halfedge_index>> paths;
+  for (Edge_index e0 : cut)
+    for (int k = 0; k < 2; ++k) {
+      const Vertex_index start = mesh.vertex(e0, k);
+      if (walked[e0] || !is_end(start)) continue;
+      std::vector<Halfedge_index> path;
+      Halfedge_index h = mesh.halfedge(e0);
+      if (mesh.source(h) != start) h = mesh.opposite(h);
+      for (;;) {
+        walked[mesh.edge(h)] = 1;
+        path.push_back(h);
+        const Vertex_index v = mesh.target(h);
+        if (is_end(v)) break;
+        Halfedge_index next;
+        for (Halfedge_index g : CGAL::halfedges_around_source(v, mesh))
+          if (in_cut[mesh.edge(g)] && !walked[mesh.edge(g)]) next = g;
+        if (next == Halfedge_index()) break;
+        h = next;
+      }
+      paths.push_back(std::move(path));
+    }
+  std::vector<Edge_index> out;
+  for (Edge_index e : cut)
+    if (!walked[e]) out.push_back(e);  // loops
+  for (const auto& path : paths) {
+    const Vertex_index s = mesh.source(path.front()), t = mesh.target(path.back());
+    double old_cost = 0;
+    std::vector<Vertex_index> vertices{s};
+    for (Halfedge_index h : path) {
+      old_cost += get(weights, mesh.edge(h));
+      vertices.push_back(mesh.target(h));
+    }
+    std::vector<char> own(mesh.number_of_edges(), 0);
+    for (Halfedge_index h : path) own[mesh.edge(h)] = 1;
+    const std::vector<char> near = faces_near(mesh, vertices, rings);
+    auto edge_allowed = [&](Edge_index e) {
+      const Halfedge_index h = mesh.halfedge(e);
+      return interior[e] && near[mesh.face(h)] && near[mesh.face(mesh.opposite(h))] && (!in_cut[e] || own[e]);
+    };
+    auto vertex_allowed = [&](Vertex_index v) {
+      if (!inside(v)) return false;
+      for (Halfedge_index h : CGAL::halfedges_around_target(mesh.halfedge(v), mesh))
+        if (in_cut[mesh.edge(h)] && !own[mesh.edge(h)]) return false;
+      return true;
+    };
+    std::vector<Halfedge_index> better = s == t ? std::vector<Halfedge_index>()
+                                                : cheapest_path(mesh, s, t, edge_allowed, vertex_allowed,
+                                                                [&](Edge_index e) { return get(weights, e); });
+    double new_cost = 0;
+    for (Halfedge_index h : better) new_cost += get(weights, mesh.edge(h));
+    const auto& chosen = !better.empty() && new_cost < old_cost ? better : path;
+    for (Halfedge_index h : chosen) out.push_back(mesh.edge(h));
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
 }
 
 }  // namespace internal
@@ -194,7 +280,47 @@ std::pair<std::vector<Edge_index>, const char*> split_patch(const Patch_view& vi
           best_cut = cut;
         }
       }
-      if (!best_cut.empty()) return {best_cut, "isoline"};
+      if (!best_cut.empty()) {
+        // Smoothed, if both parts are still connected discs of useful size.
+        if (options.smoothing_rings > 0) {
+          const std::vector<Edge_index> smooth = internal::smooth_cut(view, best_cut, weights, options.smoothing_rings);
+          std::vector<char> is_cut(view.mesh().number_of_edges(), 0);
+          for (Edge_index e : smooth) is_cut[e] = 1;
+          // The parts: faces joined across interior edges not cut.
+          std::vector<int> part(nf, -1);
+          int parts = 0;
+          std::vector<std::vector<int>> adjacent(nf);
+          for (const auto& e : view.interior_edges())
+            if (!is_cut[e.edge]) {
+              adjacent[e.face_a].push_back(e.face_b);
+              adjacent[e.face_b].push_back(e.face_a);
+            }
+          std::vector<std::vector<int>> members;
+          for (int f0 = 0; f0 < nf; ++f0) {
+            if (part[f0] >= 0) continue;
+            members.emplace_back();
+            std::vector<int> stack{f0};
+            part[f0] = parts;
+            while (!stack.empty()) {
+              const int f = stack.back();
+              stack.pop_back();
+              members.back().push_back(f);
+              for (int g : adjacent[f])
+                if (part[g] < 0) {
+                  part[g] = parts;
+                  stack.push_back(g);
+                }
+            }
+            ++parts;
+          }
+          const int min_part = std::max(1, static_cast<int>(options.min_part_fraction * nf));
+          if (parts == 2 && static_cast<int>(members[0].size()) >= min_part &&
+              static_cast<int>(members[1].size()) >= min_part && is_disc_part(members[0], smooth) &&
+              is_disc_part(members[1], smooth))
+            return {smooth, "isoline"};
+        }
+        return {best_cut, "isoline"};
+      }
     }
   }
 
@@ -302,6 +428,22 @@ std::pair<std::vector<Edge_index>, const char*> split_patch(const Patch_view& vi
   return {internal::cut_between(view, side), "halves"};
 }
 
+/// A passing test's layout as a piece: `faces` are the view's, in its order; `area`, when the
+/// caller knows it, is the 3D area.
+inline Flattened_patch make_flattened_patch(const Patch_view& view, std::vector<Face_index> faces,
+                                            Developability_result&& test, double area = -1) {
+  Flattened_patch out;
+  out.faces = std::move(faces);
+  for (std::size_t f = 0; f < view.number_of_faces(); ++f) out.corner_wedges.push_back(view.wedges(f));
+  for (std::size_t w = 0; w < view.number_of_wedges(); ++w) out.wedge_vertices.push_back(view.vertex(w));
+  out.uv = std::move(test.uv);
+  out.delta = test.delta;
+  out.flipped_faces = test.flipped_faces;
+  out.tester = test.tester;
+  out.area = area >= 0 ? area : Patch_geometry(view).total_area;
+  return out;
+}
+
 /// The loop of generate_local_seams() on the given face sets (each a union of components of
 /// the mesh cut along `seams`): each is made a disc, tested, and split until its parts pass.
 /// Adds the passing pieces, and the counts, to `result`. `total_faces` scales the progress.
@@ -333,16 +475,7 @@ void develop_patches(const Surface_mesh& mesh, Seam_edge_map seams, Seam_vertex_
     ++result.tests;
     if (test.rejected_by_bound) ++result.rejected_by_bound;
     if (test.passes) {
-      Flattened_patch out;
-      out.faces = faces;
-      for (std::size_t f = 0; f < view.number_of_faces(); ++f) out.corner_wedges.push_back(view.wedges(f));
-      for (std::size_t w = 0; w < view.number_of_wedges(); ++w) out.wedge_vertices.push_back(view.vertex(w));
-      out.uv = std::move(test.uv);
-      out.delta = test.delta;
-      out.flipped_faces = test.flipped_faces;
-      out.tester = test.tester;
-      out.area = Patch_geometry(view).total_area;
-      result.patches.push_back(std::move(out));
+      result.patches.push_back(make_flattened_patch(view, faces, std::move(test)));
       done_faces += static_cast<double>(faces.size());
       if (total_faces > 0) internal::report_progress(progress, "local seams", done_faces / total_faces);
       continue;

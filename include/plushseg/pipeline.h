@@ -20,6 +20,7 @@
 #include <plushseg/curvature.h>
 #include <plushseg/edge_weight.h>
 #include <plushseg/final_flattening.h>
+#include <plushseg/seam_straightening.h>
 #include <plushseg/local_seams.h>
 #include <plushseg/errors.h>
 #include <plushseg/mesh_preparation.h>
@@ -224,6 +225,29 @@ struct Developable_patch_options {
   double arap_run_length_weight = 5;
 };
 
+namespace internal {
+// Calls `run` with the tester the options name, configured by them.
+template <class Run>
+auto with_tester(const Developable_patch_options& options, Run&& run) {
+  if (options.tester == Tester_kind::lpfb) {
+    Lpfb_tester tester;
+    tester.options = options.lpfb;
+    return run(tester);
+  }
+  Arap_tester tester;
+  tester.options = options.arap;
+  tester.run_length_weight = options.arap_run_length_weight;
+  return run(tester);
+}
+
+// Writes "f:patch" from the pieces.
+inline void label_faces_by_piece(Surface_mesh& mesh, const std::vector<Flattened_patch>& pieces) {
+  auto patch = mesh.add_property_map<Face_index, std::size_t>("f:patch", 0).first;
+  for (std::size_t p = 0; p < pieces.size(); ++p)
+    for (Face_index f : pieces[p].faces) patch[f] = p;
+}
+}  // namespace internal
+
 /// Stages 5–7 after generate_structural_seams(): every patch made a disc, tested, and split
 /// along local seams until all pass. Writes "e:seam" (grown), "v:seam" and "f:patch"; the
 /// result holds each patch's flattening (in working units).
@@ -243,20 +267,10 @@ inline Local_seam_result generate_developable_patches(Prepared_mesh& prepared,
   // working copy is rounded to 2^-32), then still pass h.
   Local_seam_options local = options.local;
   local.test.threshold *= 1 - 1e-6;
-  Local_seam_result result;
-  if (options.tester == Tester_kind::lpfb) {
-    Lpfb_tester tester;
-    tester.options = options.lpfb;
-    result = generate_local_seams(mesh, seams, seam_vertices, weight, tester, local, progress);
-  } else {
-    Arap_tester tester;
-    tester.options = options.arap;
-    tester.run_length_weight = options.arap_run_length_weight;
-    result = generate_local_seams(mesh, seams, seam_vertices, weight, tester, local, progress);
-  }
-  auto patch = mesh.add_property_map<Face_index, std::size_t>("f:patch", 0).first;
-  for (std::size_t p = 0; p < result.patches.size(); ++p)
-    for (Face_index f : result.patches[p].faces) patch[f] = p;
+  Local_seam_result result = internal::with_tester(options, [&](const auto& tester) {
+    return generate_local_seams(mesh, seams, seam_vertices, weight, tester, local, progress);
+  });
+  internal::label_faces_by_piece(mesh, result.patches);
   timer.lap("local seams");
   return result;
 }
@@ -296,21 +310,33 @@ inline Seam_removal_result remove_unneeded_seams(Prepared_mesh& prepared, Struct
     return remove_seams(mesh, seams, seam_vertices, hard, weight, std::move(developable.patches),
                         tester, removal, Smallest_first_removal{}, Mean_unnaturalness{}, progress);
   };
-  Seam_removal_result result;
-  if (patch_options.tester == Tester_kind::lpfb) {
-    Lpfb_tester tester;
-    tester.options = patch_options.lpfb;
-    result = run(tester);
-  } else {
-    Arap_tester tester;
-    tester.options = patch_options.arap;
-    tester.run_length_weight = patch_options.arap_run_length_weight;
-    result = run(tester);
-  }
-  auto patch = mesh.add_property_map<Face_index, std::size_t>("f:patch", 0).first;
-  for (std::size_t p = 0; p < result.pieces.size(); ++p)
-    for (Face_index f : result.pieces[p].faces) patch[f] = p;
+  Seam_removal_result result = internal::with_tester(patch_options, run);
+  internal::label_faces_by_piece(mesh, result.pieces);
   timer.lap("seam removal");
+  return result;
+}
+
+/// Stage 9b after remove_unneeded_seams(): the seams between pieces moved onto the cheapest
+/// path under W between their junctions where both pieces still pass (see
+/// seam_straightening.h), with the same tester and threshold. Updates "e:seam", "v:seam" and
+/// "f:patch"; hard seams stay.
+inline Seam_straightening_result straighten_piece_seams(Prepared_mesh& prepared, Structural_seams& structural,
+                                                        std::vector<Flattened_patch>& pieces,
+                                                        const Developable_patch_options& patch_options,
+                                                        Seam_straightening_options options = {}) {
+  Surface_mesh& mesh = prepared.mesh;
+  internal::Stage_timer timer(structural.timings);
+  auto seams = mesh.add_property_map<Edge_index, bool>("e:seam", false).first;
+  auto seam_vertices = mesh.add_property_map<Vertex_index, bool>("v:seam", false).first;
+  const auto hard = mesh.add_property_map<Edge_index, bool>("e:hard_seam", false).first;
+  const auto weight = mesh.add_property_map<Edge_index, double>("e:weight", 1.0).first;
+  options.test = patch_options.local.test;
+  options.test.threshold *= 1 - 1e-6;  // as in generate_developable_patches()
+  const Seam_straightening_result result = internal::with_tester(patch_options, [&](const auto& tester) {
+    return straighten_seams(mesh, seams, seam_vertices, hard, weight, pieces, tester, options);
+  });
+  internal::label_faces_by_piece(mesh, pieces);
+  timer.lap("seam straightening");
   return result;
 }
 
@@ -329,20 +355,10 @@ inline Final_flattening_result finalize_flattening(Prepared_mesh& prepared, Stru
   options.test = patch_options.local.test;
   options.test.threshold *= 1 - 1e-6;  // as in generate_developable_patches()
   options.local = patch_options.local;
-  Final_flattening_result result;
-  if (patch_options.tester == Tester_kind::lpfb) {
-    Lpfb_tester tester;
-    tester.options = patch_options.lpfb;
-    result = finalize_pieces(mesh, seams, seam_vertices, weight, pieces, tester, options);
-  } else {
-    Arap_tester tester;
-    tester.options = patch_options.arap;
-    tester.run_length_weight = patch_options.arap_run_length_weight;
-    result = finalize_pieces(mesh, seams, seam_vertices, weight, pieces, tester, options);
-  }
-  auto patch = mesh.add_property_map<Face_index, std::size_t>("f:patch", 0).first;
-  for (std::size_t p = 0; p < pieces.size(); ++p)
-    for (Face_index f : pieces[p].faces) patch[f] = p;
+  const Final_flattening_result result = internal::with_tester(patch_options, [&](const auto& tester) {
+    return finalize_pieces(mesh, seams, seam_vertices, weight, pieces, tester, options);
+  });
+  internal::label_faces_by_piece(mesh, pieces);
   timer.lap("final flattening");
   return result;
 }

@@ -92,6 +92,57 @@ struct Seam_removal_result {
 
 namespace internal {
 
+// A starting layout for a view made of faces of `a` and (optionally) `b`: a's layout, with
+// b's turned and moved onto it where they share wedges (least squares), for the faces of the
+// view only. A warm start for the tester: it lands next to the layouts that passed.
+inline std::vector<Eigen::Vector2d> joined_layout(const Patch_view& view, const Flattened_patch& a,
+                                                  const Flattened_patch* b) {
+  std::vector<Eigen::Vector2d> uv(view.number_of_wedges(), Eigen::Vector2d::Zero());
+  std::vector<char> set(view.number_of_wedges(), 0);
+  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> pairs;  // (from b, onto a)
+  std::vector<std::pair<int, Eigen::Vector2d>> from_b;
+  for (int side = 0; side < (b ? 2 : 1); ++side) {
+    const Flattened_patch& p = side ? *b : a;
+    for (std::size_t i = 0; i < p.faces.size(); ++i) {
+      const int local = view.local_face(p.faces[i]);
+      if (local < 0) continue;
+      for (int k = 0; k < 3; ++k) {
+        const int w = view.wedges(local)[k];
+        const Eigen::Vector2d& x = p.uv[p.corner_wedges[i][k]];
+        if (side == 0) {
+          if (!set[w]) uv[w] = x;
+          set[w] = 1;
+        } else {
+          if (set[w] == 1) pairs.emplace_back(x, uv[w]);
+          from_b.emplace_back(w, x);
+        }
+      }
+    }
+  }
+  if (b) {
+    Eigen::Vector2d cb = Eigen::Vector2d::Zero(), ca = Eigen::Vector2d::Zero();
+    for (const auto& [x, y] : pairs) {
+      cb += x;
+      ca += y;
+    }
+    Eigen::Matrix2d r = Eigen::Matrix2d::Identity();
+    if (!pairs.empty()) {
+      cb /= static_cast<double>(pairs.size());
+      ca /= static_cast<double>(pairs.size());
+      Eigen::Matrix2d s = Eigen::Matrix2d::Zero();
+      for (const auto& [x, y] : pairs) s += (y - ca) * (x - cb).transpose();
+      r = closest_rotation(s);
+    }
+    for (const auto& [w, x] : from_b)
+      if (set[w] != 1) {
+        uv[w] = r * (x - cb) + ca;
+        set[w] = 2;
+      }
+  }
+  return uv;
+}
+
+
 // A view of the seam maps with some seams removed, for testing a removal without editing the
 // maps (so that candidates can be evaluated in parallel).
 struct Seam_edge_overlay {
@@ -237,15 +288,7 @@ class Removal_state {
     ev.delta = r.delta;
     ev.passes = r.passes;
     if (!r.passes) return ev;
-    Flattened_patch& out = ev.piece;
-    out.faces = std::move(faces);
-    for (std::size_t f = 0; f < view.number_of_faces(); ++f) out.corner_wedges.push_back(view.wedges(f));
-    for (std::size_t w = 0; w < view.number_of_wedges(); ++w) out.wedge_vertices.push_back(view.vertex(w));
-    out.uv = std::move(r.uv);
-    out.delta = r.delta;
-    out.flipped_faces = r.flipped_faces;
-    out.tester = r.tester;
-    out.area = area;
+    ev.piece = make_flattened_patch(view, std::move(faces), std::move(r), area);
     return ev;
   }
 
@@ -312,48 +355,7 @@ class Removal_state {
   // The two pieces' flattenings put side by side: b rotated and moved onto a along the seam
   // they share (least squares over the shared wedges).
   std::vector<Eigen::Vector2d> warm_start(const Patch_view& view, int a, int b) const {
-    std::vector<Eigen::Vector2d> uv(view.number_of_wedges(), Eigen::Vector2d::Zero());
-    std::vector<char> set(view.number_of_wedges(), 0);
-    std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> pairs;  // (from b, onto a)
-    std::vector<std::pair<int, Eigen::Vector2d>> from_b;
-    for (int side = 0; side < (a != b ? 2 : 1); ++side) {
-      const Flattened_patch& p = pieces_[side ? b : a];
-      for (std::size_t i = 0; i < p.faces.size(); ++i) {
-        const int local = view.local_face(p.faces[i]);
-        for (int k = 0; k < 3; ++k) {
-          const int w = view.wedges(local)[k];
-          const Eigen::Vector2d& x = p.uv[p.corner_wedges[i][k]];
-          if (side == 0) {
-            if (!set[w]) uv[w] = x;
-            set[w] = 1;
-          } else {
-            if (set[w] == 1) pairs.emplace_back(x, uv[w]);
-            from_b.emplace_back(w, x);
-          }
-        }
-      }
-    }
-    if (a != b) {
-      Eigen::Vector2d cb = Eigen::Vector2d::Zero(), ca = Eigen::Vector2d::Zero();
-      for (const auto& [x, y] : pairs) {
-        cb += x;
-        ca += y;
-      }
-      Eigen::Matrix2d r = Eigen::Matrix2d::Identity();
-      if (!pairs.empty()) {
-        cb /= static_cast<double>(pairs.size());
-        ca /= static_cast<double>(pairs.size());
-        Eigen::Matrix2d s = Eigen::Matrix2d::Zero();
-        for (const auto& [x, y] : pairs) s += (y - ca) * (x - cb).transpose();
-        r = internal::closest_rotation(s);
-      }
-      for (const auto& [w, x] : from_b)
-        if (set[w] != 1) {
-          uv[w] = r * (x - cb) + ca;
-          set[w] = 2;
-        }
-    }
-    return uv;
+    return internal::joined_layout(view, pieces_[a], a != b ? &pieces_[b] : nullptr);
   }
 
   const Surface_mesh& mesh_;

@@ -13,6 +13,8 @@ namespace plushseg {
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point_3 = Kernel::Point_3;
 using Vector_3 = Kernel::Vector_3;
+using Point_2 = Kernel::Point_2;
+using Vector_2 = Kernel::Vector_2;
 using Surface_mesh = CGAL::Surface_mesh<Point_3>;
 
 using Vertex_index = Surface_mesh::Vertex_index;
