@@ -40,6 +40,10 @@ endif()
 message(STATUS "plushseg: TBB parallelism ${PLUSHSEG_WITH_TBB}")
 # For the tool and the file writers (not needed by the header-only library).
 find_package(nlohmann_json 3.10 REQUIRED)
+# The sewing sheet and pictures: cairo draws them, Clipper offsets the seam allowance.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo>=1.16)
+pkg_check_modules(POLYCLIPPING REQUIRED IMPORTED_TARGET polyclipping)  # Debian's .pc has no version
 if(PLUSHSEG_BUILD_TOOL)
   find_package(CLI11 2.1 REQUIRED)
 endif()

@@ -8,8 +8,8 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config
   libcgal-dev libeigen3-dev libboost-dev libboost-graph-dev libgmp-dev libmpfr-dev libtbb-dev
-  libcli11-dev nlohmann-json3-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libcli11-dev nlohmann-json3-dev libcairo2-dev libpolyclipping-dev fonts-dejavu-core
+  libgtest-dev libgmock-dev libbenchmark-dev libxml2-dev
 )
 if [[ "${PLUSHSEG_EXTRA_PACKAGES:-}" != "" ]]; then
   read -r -a extra <<< "$PLUSHSEG_EXTRA_PACKAGES"

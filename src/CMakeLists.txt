@@ -15,12 +15,17 @@ add_library(plushseg_io STATIC
   io/seam_polylines.cpp
   io/segmentation_ply.cpp
   io/input_order.cpp
-  io/patterns_obj.cpp)
+  io/patterns_obj.cpp
+  io/pattern_sheet.cpp
+  io/sheet_drawing.cpp
+  io/model_pictures.cpp)
 target_include_directories(plushseg_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/io)
-target_link_libraries(plushseg_io PUBLIC plushseg_instances nlohmann_json::nlohmann_json)
+target_link_libraries(plushseg_io PUBLIC plushseg_instances nlohmann_json::nlohmann_json
+                      PRIVATE PkgConfig::CAIRO PkgConfig::POLYCLIPPING)
 
 if(PLUSHSEG_BUILD_TOOL)
-  add_executable(plushseg_tool tool/main.cpp tool/report.cpp tool/progress_bar.cpp)
+  add_executable(plushseg_tool tool/main.cpp tool/report.cpp tool/progress_bar.cpp
+               tool/length_option.cpp)
   set_target_properties(plushseg_tool PROPERTIES OUTPUT_NAME plushseg)
   target_link_libraries(plushseg_tool PRIVATE plushseg_io CLI11::CLI11)
   install(TARGETS plushseg_tool RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

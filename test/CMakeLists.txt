@@ -14,8 +14,12 @@ add_executable(plushseg_tests
   patches_and_seam_graph_test.cpp
   developability_test.cpp
   seam_removal_test.cpp
+  pattern_sheet_test.cpp
   tool_test.cpp)
-target_link_libraries(plushseg_tests PRIVATE plushseg_io GTest::gtest_main nlohmann_json::nlohmann_json)
+# libxml2 parses the SVG in the sheet tests.
+pkg_check_modules(LIBXML2 REQUIRED IMPORTED_TARGET libxml-2.0)
+target_link_libraries(plushseg_tests PRIVATE plushseg_io GTest::gtest_main nlohmann_json::nlohmann_json
+                      PkgConfig::LIBXML2)
 target_compile_definitions(plushseg_tests PRIVATE
   PLUSHSEG_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
   PLUSHSEG_TOOL_PATH="$<TARGET_FILE:plushseg_tool>")

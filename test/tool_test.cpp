@@ -236,3 +236,71 @@ TEST(Tool, StopAfterLocalWritesTruthfulPatterns) {
       EXPECT_EQ(group_of_vt[c.vt], face_group[i]);
     }
 }
+
+TEST(Tool, FullRunWritesATrueSizeSewingSheet) {
+  Temporary_directory dir;
+  const std::string out = dir.file("toy");
+  const Tool_run r = run_tool(test::data_path("triceratops.off") + " -o " + out +
+                                  " --size 30cm --allowance 1cm --notch-spacing 40 --page letter --up z",
+                              dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* name : {"patterns.svg", "patterns.pdf", "preview.png", "stages.png", "patterns.obj"})
+    EXPECT_TRUE(std::filesystem::exists(out + "/" + name)) << name;
+  EXPECT_EQ(read_file(out + "/preview.png").substr(1, 3), "PNG");
+  EXPECT_EQ(read_file(out + "/stages.png").substr(1, 3), "PNG");
+  EXPECT_EQ(read_file(out + "/patterns.pdf").rfind("%PDF-", 0), 0u);
+  const std::string svg = read_file(out + "/patterns.svg");
+  EXPECT_NE(svg.find("mm\" height=\""), std::string::npos);
+
+  const auto report = nlohmann::json::parse(read_file(out + "/report.json"));
+  const auto& sheet = report["sheet"];
+  EXPECT_EQ(sheet["units"], "mm");
+  EXPECT_EQ(sheet["allowance"].get<double>(), 10.0);
+  EXPECT_EQ(sheet["notch_spacing"].get<double>(), 40.0);
+  EXPECT_EQ(sheet["page"], "letter");
+  EXPECT_GE(sheet["pdf_pages"].get<int>(), 2);
+  EXPECT_TRUE(sheet["pieces_disjoint"].get<bool>());
+  EXPECT_TRUE(report["final_flattening"]["checks"]["passed"].get<bool>());
+  EXPECT_EQ(report["final_flattening"]["checks"]["flipped_faces"], 0);
+  EXPECT_EQ(report["final_flattening"]["checks"]["self_overlapping_pieces"], 0);
+  EXPECT_LT(report["final_flattening"]["checks"]["worst_seam_mismatch"].get<double>(), 0.005);
+
+  // --size: the input's largest extent becomes 300 mm, and the pieces' areas add up to the
+  // model's surface at that scale.
+  const Polygon_soup input = read_polygon_soup_file(test::data_path("triceratops.off"));
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  for (const Point_3& p : input.points)
+    for (int i = 0; i < 3; ++i) {
+      lo[i] = std::min(lo[i], p[i]);
+      hi[i] = std::max(hi[i], p[i]);
+    }
+  const double extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+  const double scale = sheet["millimetres_per_input_unit"].get<double>();
+  EXPECT_NEAR(scale * extent, 300.0, 1e-9);
+  double surface = 0;
+  for (const auto& f : input.polygons) {
+    const Vector_3 n = CGAL::cross_product(input.points[f[1]] - input.points[f[0]], input.points[f[2]] - input.points[f[0]]);
+    surface += std::sqrt(n.squared_length()) / 2;
+  }
+  double pieces = 0;
+  std::size_t fabric = 0;
+  for (const auto& piece : sheet["pieces"]) {
+    pieces += piece["area_mm2"].get<double>() * piece["copies"].get<double>();
+    fabric += piece["copies"].get<std::size_t>();
+  }
+  EXPECT_NEAR(pieces, surface * scale * scale, 1e-3 * pieces);
+  EXPECT_EQ(fabric, sheet["fabric_pieces"].get<std::size_t>());
+  EXPECT_EQ(fabric, report["pieces"]["count"].get<std::size_t>());
+}
+
+TEST(Tool, RejectsLengthsWithoutAUnitItKnows) {
+  Temporary_directory dir;
+  const std::string tri = test::data_path("triceratops.off");
+  for (const std::string& bad : {"--size 30furlongs", "--size -3cm", "--allowance 0", "--notch-spacing x",
+                                 "--page a3", "--up w"}) {
+    const Tool_run r = run_tool(tri + " " + bad + " -o " + dir.file("out"), dir);
+    EXPECT_EQ(r.status, 2) << bad << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << bad << ": " << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir.file("out")));
+}

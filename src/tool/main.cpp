@@ -4,13 +4,17 @@
 //
 // Exit status: 0 success, 2 bad usage, 3 an input that cannot be used, 1 any other failure.
 // Errors are one line on stderr; a progress bar is drawn on stderr when it is a terminal.
+#include "length_option.h"
 #include "progress_bar.h"
 #include "report.h"
 
 #include <plushseg/patches.h>
 #include <plushseg/pipeline.h>
+#include <plushseg_io/model_pictures.h>
 #include <plushseg_io/output_directory.h>
+#include <plushseg_io/pattern_sheet.h>
 #include <plushseg_io/patterns_obj.h>
+#include <plushseg_io/sheet_drawing.h>
 #include <plushseg_io/seam_polylines.h>
 #include <plushseg_io/segmentation_ply.h>
 
@@ -22,8 +26,10 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <algorithm>
 #include <map>
 #include <new>
+#include <sstream>
 #include <string>
 
 #include <unistd.h>
@@ -36,8 +42,9 @@ using plushseg::tool::Json;
 enum Exit_code { success = 0, failure = 1, usage = 2, bad_input = 3 };
 
 // Every file the tool may write; a run removes the ones it did not write this time.
-const std::vector<std::string> all_outputs = {"seams.polylines.txt", "segmentation.ply",
-                                              "report.json", "patterns.obj"};
+const std::vector<std::string> all_outputs = {"seams.polylines.txt", "segmentation.ply", "report.json",
+                                              "patterns.obj", "patterns.svg", "patterns.pdf",
+                                              "preview.png", "stages.png"};
 
 struct Command_line {
   std::string input;
@@ -56,6 +63,11 @@ struct Command_line {
   std::string measure = "absolute";
   plushseg::Seam_removal_pipeline_options removal;
   std::string strategy = "smallest";
+  std::string size;  // empty: file units are millimetres
+  std::string allowance = "6mm";
+  std::string notch_spacing = "5cm";
+  std::string page = "a4";
+  std::string up = "y";
 };
 
 // CLI11's NonNegativeNumber prints the largest double in its message; say it plainly.
@@ -87,6 +99,15 @@ void add_options(CLI::App& app, Command_line& cl) {
       ->capture_default_str();
   app.add_option("--tester", cl.tester, "Flattening that tests developability")
       ->check(CLI::IsMember({"lpfb", "arap"}))
+      ->capture_default_str();
+  app.add_option("--seam-length-weight", cl.developable.arap_run_length_weight,
+                 "How hard the ARAP tester holds every seam side at its 3D length (0: free; the "
+                 "final flattening equalises them anyway)")
+      ->check(non_negative)
+      ->capture_default_str();
+  app.add_option("--seam-smoothing", cl.developable.local.smoothing_rings,
+                 "Local seams are smoothed onto the cheapest path within this many face rings of "
+                 "the snapped isoline (0: not smoothed)")
       ->capture_default_str();
   app.add_option("--strategy", cl.strategy,
                  "Seam removal: greedy (the paper's, least important segment first) or smallest "
@@ -136,6 +157,22 @@ void add_options(CLI::App& app, Command_line& cl) {
   app.add_option("--sdf-clusters", cl.structural.sdf.clusters, "SDF segmentation clusters")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  app.add_option("--size", cl.size,
+                 "Largest extent of the toy, e.g. 30cm, 300mm, 12in (default: file units are mm)")
+      ->check(plushseg::tool::length_validator());
+  app.add_option("--allowance", cl.allowance, "Seam allowance between sewing and cutting line")
+      ->check(plushseg::tool::length_validator())
+      ->capture_default_str();
+  app.add_option("--notch-spacing", cl.notch_spacing, "Notches along every seam about this far apart")
+      ->check(plushseg::tool::length_validator())
+      ->capture_default_str();
+  app.add_option("--page", cl.page, "Paper of patterns.pdf")
+      ->check(CLI::IsMember({"a4", "letter"}))
+      ->capture_default_str();
+  app.add_option("--up", cl.up,
+                 "The toy's up axis in the file: grain lines follow it, pictures stand on it")
+      ->check(CLI::IsMember({"x", "y", "z", "-x", "-y", "-z"}))
+      ->capture_default_str();
   app.add_flag("-q,--quiet", cl.quiet, "No progress display");
   app.set_version_flag("--version", std::string("plushseg ") + PLUSHSEG_VERSION_STRING);
 }
@@ -145,6 +182,24 @@ auto read_text_file(const std::string& path, Reader reader) {
   std::ifstream in(path);
   if (!in) throw plushseg::Input_error(path + ": cannot open the file");
   return reader(in, path);
+}
+
+// The largest side of the input's bounding box, in file units (what --size sets).
+double input_extent(const plushseg::Prepared_mesh& prepared) {
+  const auto points = prepared.mesh.property_map<plushseg::Vertex_index, plushseg::Point_3>("v:input_point").first;
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  for (plushseg::Vertex_index v : prepared.mesh.vertices())
+    for (int i = 0; i < 3; ++i) {
+      lo[i] = std::min(lo[i], points[v][i]);
+      hi[i] = std::max(hi[i], points[v][i]);
+    }
+  return std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+}
+
+plushseg::Vector_3 up_axis(const std::string& name) {
+  const double sign = name[0] == '-' ? -1 : 1;
+  const char axis = name.back();
+  return plushseg::Vector_3(axis == 'x' ? sign : 0, axis == 'y' ? sign : 0, axis == 'z' ? sign : 0);
 }
 
 int run(Command_line& cl) {
@@ -189,14 +244,18 @@ int run(Command_line& cl) {
   }
   plushseg::Surface_mesh& mesh = prepared.mesh;
   auto seam_map = mesh.property_map<plushseg::Edge_index, bool>("e:seam").first;
+  std::vector<bool> initial_seams(mesh.number_of_edges(), false);  // S, for stages.png
+  for (plushseg::Edge_index e : mesh.edges()) initial_seams[e] = seam_map[e];
   auto patch = mesh.add_property_map<plushseg::Face_index, std::size_t>("f:patch", 0).first;
   std::size_t patches = 0;
-  std::size_t report_pieces_before_removal = 0;
+  std::size_t report_pieces_before_removal = 0, removed_pieces = 0;
   plushseg::Local_seam_result developable;
   const bool local = cl.stop_after != "seams";
   const bool removal = cl.stop_after == "removal";
   std::vector<plushseg::Flattened_patch> pieces;
   plushseg::Seam_removal_result removed;
+  plushseg::Seam_straightening_result straightened;
+  plushseg::Final_flattening_result finalized;
   if (local) {
     cl.developable.tester = cl.tester == "arap" ? plushseg::Tester_kind::arap : plushseg::Tester_kind::lpfb;
     cl.developable.local.test.measure = cl.measure == "expansion" ? plushseg::Area_measure::expansion
@@ -211,9 +270,12 @@ int run(Command_line& cl) {
       removed = plushseg::remove_unneeded_seams(prepared, seams, std::move(developable),
                                                 cl.developable, cl.removal, progress);
       pieces = std::move(removed.pieces);
+      removed_pieces = pieces.size();
+      straightened = plushseg::straighten_piece_seams(prepared, seams, pieces, cl.developable);
     } else {
       pieces = std::move(developable.patches);
     }
+    finalized = plushseg::finalize_flattening(prepared, seams, pieces, cl.developable);
     patches = pieces.size();
   } else {
     patches = plushseg::label_patches(mesh, seam_map, patch);
@@ -229,10 +291,57 @@ int run(Command_line& cl) {
     plushseg::io::write_segmentation_ply(file, prepared, patch);
     if (!file) throw std::runtime_error("cannot write segmentation.ply");
   }
+  plushseg::io::Pattern_sheet sheet;
+  plushseg::Pattern_check check;
+  std::size_t pdf_pages = 0;
+  const plushseg::io::Page_format page = plushseg::io::page_format(cl.page);
+  plushseg::io::Sheet_options sheet_options;
+  if (!cl.size.empty())
+    sheet_options.millimetres_per_input_unit = *plushseg::tool::parse_length_mm(cl.size) / input_extent(prepared);
+  sheet_options.allowance = *plushseg::tool::parse_length_mm(cl.allowance);
+  sheet_options.notch_spacing = *plushseg::tool::parse_length_mm(cl.notch_spacing);
+  sheet_options.page_width = page.printable_width();
+  sheet_options.up = up_axis(cl.up);
   if (local) {
-    auto file = out.create("patterns.obj");
-    plushseg::io::write_patterns_obj(file, prepared, pieces, 1.0 / prepared.normalization.scale);
-    if (!file) throw std::runtime_error("cannot write patterns.obj");
+    {
+      auto file = out.create("patterns.obj");
+      plushseg::io::write_patterns_obj(file, prepared, pieces, 1.0 / prepared.normalization.scale);
+      if (!file) throw std::runtime_error("cannot write patterns.obj");
+    }
+    plushseg::internal::report_progress(progress, "pattern sheet", 0.0);
+    auto seam_vertices = mesh.property_map<plushseg::Vertex_index, bool>("v:seam").first;
+    check = plushseg::check_patterns(mesh, seam_map, seam_vertices, pieces);
+    sheet = plushseg::io::make_pattern_sheet(prepared, pieces, sheet_options);
+    const std::string title = fs::path(cl.input).stem().string();
+    {
+      auto file = out.create("patterns.svg");
+      plushseg::io::write_sheet_svg(file, sheet, title);
+      if (!file) throw std::runtime_error("cannot write patterns.svg");
+    }
+    {
+      auto file = out.create("patterns.pdf");
+      pdf_pages = plushseg::io::write_sheet_pdf(file, sheet, page, title);
+      if (!file) throw std::runtime_error("cannot write patterns.pdf");
+    }
+    plushseg::internal::report_progress(progress, "pictures", 0.0);
+    std::vector<std::size_t> face_piece(mesh.number_of_faces(), 0);
+    for (std::size_t k = 0; k < pieces.size(); ++k)
+      for (plushseg::Face_index f : pieces[k].faces) face_piece[f] = k;
+    std::ostringstream caption;
+    caption << title << ": " << sheet.pieces.size() << " pattern pieces, " << sheet.pieces_to_cut
+            << " to cut, largest extent " << std::lround(sheet_options.millimetres_per_input_unit * input_extent(prepared))
+            << " mm";
+    {
+      auto file = out.create("preview.png");
+      plushseg::io::write_preview_png(file, prepared, face_piece, sheet, sheet_options.up, caption.str());
+      if (!file) throw std::runtime_error("cannot write preview.png");
+    }
+    {
+      auto file = out.create("stages.png");
+      plushseg::io::write_stages_png(file, prepared, seams.extrema, initial_seams, face_piece, sheet,
+                                     sheet_options.up, title + " (as in the paper's Figure 9)");
+      if (!file) throw std::runtime_error("cannot write stages.png");
+    }
   }
   const double write_seconds = std::chrono::duration<double>(clock::now() - write_start).count();
 
@@ -251,9 +360,12 @@ int run(Command_line& cl) {
     report["local_seams"] = plushseg::tool::local_seams_json(developable, cl.developable);
     if (removal) {
       report["seam_removal"] = plushseg::tool::seam_removal_json(removed, report_pieces_before_removal,
-                                                                 pieces.size());
+                                                                 removed_pieces);
+      report["seam_straightening"] = plushseg::tool::seam_straightening_json(straightened);
     }
+    report["final_flattening"] = plushseg::tool::final_flattening_json(finalized, check);
     report["pieces"] = plushseg::tool::pieces_json(pieces, measures, cl.developable);
+    report["sheet"] = plushseg::tool::sheet_json(sheet, sheet_options, page, pdf_pages);
   }
   std::vector<plushseg::Stage_timing> timings{{"load and prepare", load_seconds}};
   timings.insert(timings.end(), seams.timings.begin(), seams.timings.end());

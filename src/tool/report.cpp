@@ -151,4 +151,65 @@ Json pieces_json(const std::vector<Flattened_patch>& pieces,
   return j;
 }
 
+Json seam_straightening_json(const Seam_straightening_result& r) {
+  Json j;
+  j["segments"] = r.segments;
+  j["tried"] = r.tried;
+  j["straightened"] = r.straightened;
+  j["tests"] = r.tests;
+  j["weight_before"] = r.cost_before;
+  j["weight_after"] = r.cost_after;
+  return j;
+}
+
+Json final_flattening_json(const Final_flattening_result& r, const Pattern_check& check) {
+  Json j;
+  j["worst_seam_mismatch_before"] = r.worst_mismatch_before;
+  j["split_rounds"] = r.split_rounds;
+  j["split_pieces"] = r.split_pieces;
+  j["equalised_pieces"] = r.equalised_pieces;
+  j["kept_pieces"] = r.kept_pieces;
+  // Checked on the layouts written, every run.
+  j["checks"] = {{"flipped_faces", check.flipped_faces},
+                 {"self_overlapping_pieces", check.self_overlapping_pieces},
+                 {"worst_seam_mismatch", check.worst_seam_mismatch},
+                 {"worst_delta", check.worst_delta},
+                 {"passed", check.flipped_faces == 0 && check.self_overlapping_pieces == 0 &&
+                                check.worst_seam_mismatch <= 0.005}};
+  return j;
+}
+
+Json sheet_json(const io::Pattern_sheet& sheet, const io::Sheet_options& options, const io::Page_format& page,
+                std::size_t pages) {
+  Json j;
+  j["units"] = "mm";
+  j["millimetres_per_input_unit"] = options.millimetres_per_input_unit;
+  j["allowance"] = options.allowance;
+  j["notch_spacing"] = options.notch_spacing;
+  j["width"] = sheet.width;
+  j["height"] = sheet.height;
+  j["page"] = page.name;
+  j["pdf_pages"] = pages;
+  j["pattern_pieces"] = sheet.pieces.size();
+  j["fabric_pieces"] = sheet.pieces_to_cut;
+  j["worst_seam_mismatch"] = sheet.worst_mismatch;
+  j["pieces_disjoint"] = io::pieces_are_disjoint(sheet);
+  Json list = Json::array();
+  for (const io::Sheet_piece& piece : sheet.pieces) {
+    std::size_t notches = piece.notches.size(), darts = 0;
+    for (const auto& side : piece.seams) darts += side.dart;
+    list.push_back({{"name", piece.name},
+                    {"copies", piece.copies},
+                    {"mirrored_copy", piece.mirrored_copy},
+                    {"same_as", piece.also},
+                    {"faces", piece.faces},
+                    {"area_mm2", piece.area},
+                    {"seam_sides", piece.seams.size()},
+                    {"dart_sides", darts},
+                    {"notches", notches}});
+  }
+  j["pieces"] = list;
+  return j;
+}
+
 }  // namespace plushseg::tool

@@ -5,7 +5,9 @@
 #pragma once
 
 #include <plushseg/pipeline.h>
+#include <plushseg_io/pattern_sheet.h>
 #include <plushseg_io/patterns_obj.h>
+#include <plushseg_io/sheet_drawing.h>
 
 #include <nlohmann/json.hpp>
 
@@ -29,5 +31,13 @@ Json seam_removal_json(const Seam_removal_result& result, std::size_t pieces_bef
 /// (`measures`), and the tester that passed it; with the worst δ and total flips.
 Json pieces_json(const std::vector<Flattened_patch>& pieces,
                  const std::vector<io::Piece_measure>& measures, const Developable_patch_options& options);
+
+/// Seam straightening: segments moved, and their summed W before and after.
+Json seam_straightening_json(const Seam_straightening_result& result);
+/// The final flattening: what it did, and the checks every run makes on the written layouts.
+Json final_flattening_json(const Final_flattening_result& result, const Pattern_check& check);
+/// The sewing sheet: units, scale, allowance, size, pages, pieces with their cut counts.
+Json sheet_json(const io::Pattern_sheet& sheet, const io::Sheet_options& options, const io::Page_format& page,
+                std::size_t pages);
 
 }  // namespace plushseg::tool
