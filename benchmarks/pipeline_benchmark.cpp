@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 //
-// The whole pipeline (load, structural seams, local seams, seam removal) per bundled mesh,
-// with all cores. Targets (issue 4): triceratops under 1 s, bear under 5 s.
+// The whole pipeline (load, structural seams, local seams, seam removal, seam straightening,
+// final flattening: the pieces as they are printed) per bundled mesh, with all cores.
+// Targets (issue 4): triceratops under 1 s, bear under 5 s.
 #include <plushseg/pipeline.h>
 
 #include <benchmark/benchmark.h>
@@ -22,7 +23,10 @@ void whole_pipeline(benchmark::State& state, const std::string& name, Strategy_k
     Local_seam_result local = generate_developable_patches(m, s, patch_options);
     Seam_removal_pipeline_options removal;
     removal.strategy = strategy;
-    pieces = remove_unneeded_seams(m, s, std::move(local), patch_options, removal).pieces.size();
+    std::vector<Flattened_patch> result = remove_unneeded_seams(m, s, std::move(local), patch_options, removal).pieces;
+    straighten_piece_seams(m, s, result, patch_options);
+    finalize_flattening(m, s, result, patch_options);
+    pieces = result.size();
   }
   state.counters["pieces"] = static_cast<double>(pieces);
 }

@@ -12,9 +12,12 @@ int main(int argc, char** argv) {
   plushseg::Structural_seams seams = plushseg::generate_structural_seams(mesh);
   const plushseg::Developable_patch_options test;  // ARAP, h = 0.05, absolute area change
   plushseg::Local_seam_result local = plushseg::generate_developable_patches(mesh, seams, test);
-  const plushseg::Seam_removal_result result =
-      plushseg::remove_unneeded_seams(mesh, seams, std::move(local), test);
+  std::vector<plushseg::Flattened_patch> pieces =
+      plushseg::remove_unneeded_seams(mesh, seams, std::move(local), test).pieces;
+  plushseg::straighten_piece_seams(mesh, seams, pieces, test);
+  const plushseg::Final_flattening_result sewn = plushseg::finalize_flattening(mesh, seams, pieces, test);
   double worst = 0;
-  for (const auto& piece : result.pieces) worst = std::max(worst, piece.delta);
-  std::cout << result.pieces.size() << " pieces, worst area change " << worst << "\n";
+  for (const auto& piece : pieces) worst = std::max(worst, piece.delta);
+  std::cout << pieces.size() << " pieces, worst area change " << worst << ", seam sides differ by at most "
+            << 100 * sewn.worst_mismatch_after << " %\n";
 }

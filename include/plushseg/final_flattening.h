@@ -17,6 +17,7 @@
 #include <plushseg/local_seams.h>
 #include <plushseg/patch_view.h>
 #include <plushseg/seam_graph.h>
+#include <plushseg/seam_removal.h>
 
 #include <cmath>
 #include <limits>
@@ -36,6 +37,8 @@ struct Final_flattening_options {
   std::size_t max_split_rounds = 12;
   /// finalize_pieces(): how the split parts are tested and split further.
   Local_seam_options local;
+  /// absorb_small_final_pieces(): pieces with fewer faces are merged into a neighbour.
+  std::size_t small_piece_faces = 10;
 };
 
 struct Final_flattening_result {
@@ -48,6 +51,7 @@ struct Final_flattening_result {
   double worst_mismatch_before = 0;
   double worst_mismatch_after = 0;
   double worst_delta = 0;
+  std::size_t absorbed_small = 0;  ///< tiny pieces merged into a neighbour at the end
 };
 
 namespace internal {
@@ -250,6 +254,43 @@ Final_flattening_result finalize_pieces(const Surface_mesh& mesh, Seam_edge_map 
     sort_pieces(pieces);
   }
   return total;
+}
+
+/// Splitting pieces that cannot follow their seams leaves some tiny ones, which nobody wants
+/// to cut from fabric. Each is merged into the neighbour with which it passes the test (hard
+/// seams stay), and the pieces are equalised again; if the seams then disagree by more than
+/// `max_mismatch`, everything is left as it was. Returns the pieces merged.
+template <class Tester, class EdgeWeightMap, class HardSeamMap>
+std::size_t absorb_small_final_pieces(const Surface_mesh& mesh, Seam_edge_map seams, Seam_vertex_map seam_vertices,
+                                      HardSeamMap hard, EdgeWeightMap weights, std::vector<Flattened_patch>& pieces,
+                                      const Tester& tester, const Final_flattening_options& options,
+                                      Final_flattening_result& result) {
+  bool any_small = false;
+  for (const Flattened_patch& p : pieces) any_small = any_small || p.faces.size() < options.small_piece_faces;
+  if (!any_small) return 0;
+  const std::vector<Flattened_patch> before = pieces;
+  std::vector<Edge_index> seam_edges;
+  for (Edge_index e : mesh.edges())
+    if (seams[e]) seam_edges.push_back(e);
+  Seam_removal_options removal;
+  removal.test = options.test;
+  removal.small_piece_faces = options.small_piece_faces;
+  Removal_state<Tester> state(mesh, seams, seam_vertices, hard, weights, std::move(pieces), tester, removal);
+  Seam_removal_result merged;
+  internal::absorb_small_pieces(state, Mean_unnaturalness{}, removal, merged);
+  pieces = state.take_pieces();
+  sort_pieces(pieces);
+  if (merged.absorbed_small == 0) return 0;
+  const Final_flattening_result again = equalize_seam_lengths(mesh, seams, seam_vertices, pieces, options);
+  if (again.worst_mismatch_after > options.max_mismatch) {
+    pieces = before;
+    for (Edge_index e : seam_edges) set_seam(mesh, seams, seam_vertices, e, true);
+    return 0;
+  }
+  result.worst_mismatch_after = again.worst_mismatch_after;
+  result.worst_delta = again.worst_delta;
+  result.absorbed_small = merged.absorbed_small;
+  return merged.absorbed_small;
 }
 
 /// What the pieces a user will cut must be, checked on the final layouts: no flipped face, no

@@ -341,8 +341,9 @@ inline Seam_straightening_result straighten_piece_seams(Prepared_mesh& prepared,
 }
 
 /// Stage 10 after remove_unneeded_seams(): pieces relaxed, both sides of every seam brought to
-/// one length (splitting pieces that cannot follow, see finalize_pieces()), with the same
-/// tester and threshold. Updates "e:seam", "v:seam" and "f:patch".
+/// one length (splitting pieces that cannot follow, see finalize_pieces(), then merging the
+/// tiny pieces that leaves where the seams still agree, see absorb_small_final_pieces()), with
+/// the same tester and threshold. Updates "e:seam", "v:seam" and "f:patch".
 inline Final_flattening_result finalize_flattening(Prepared_mesh& prepared, Structural_seams& structural,
                                                    std::vector<Flattened_patch>& pieces,
                                                    const Developable_patch_options& patch_options,
@@ -355,8 +356,11 @@ inline Final_flattening_result finalize_flattening(Prepared_mesh& prepared, Stru
   options.test = patch_options.local.test;
   options.test.threshold *= 1 - 1e-6;  // as in generate_developable_patches()
   options.local = patch_options.local;
+  const auto hard = mesh.add_property_map<Edge_index, bool>("e:hard_seam", false).first;
   const Final_flattening_result result = internal::with_tester(patch_options, [&](const auto& tester) {
-    return finalize_pieces(mesh, seams, seam_vertices, weight, pieces, tester, options);
+    Final_flattening_result r = finalize_pieces(mesh, seams, seam_vertices, weight, pieces, tester, options);
+    absorb_small_final_pieces(mesh, seams, seam_vertices, hard, weight, pieces, tester, options, r);
+    return r;
   });
   internal::label_faces_by_piece(mesh, pieces);
   timer.lap("final flattening");

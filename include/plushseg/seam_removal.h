@@ -240,7 +240,9 @@ class Removal_state {
   }
 
   // The piece formed by removing `edges` (all between pieces a and b, or inside a if a == b).
-  Removal_evaluation evaluate(std::vector<Edge_index> edges, int a, int b) const {
+  /// `cold_retry`: when the warm-started test fails, test once more from the tester's own
+  /// start (it sometimes lands in a better layout; worth it where few merges remain).
+  Removal_evaluation evaluate(std::vector<Edge_index> edges, int a, int b, bool cold_retry = false) const {
     Removal_evaluation ev;
     std::sort(edges.begin(), edges.end());
     const Flattened_patch& pa = pieces_[a];
@@ -281,10 +283,12 @@ class Removal_state {
     const Patch_view view(mesh_, edge_map, vertex_map, faces);
     if (!view.is_disc()) return ev;
     Developability_result r;
-    if constexpr (supports_warm_start<Tester>::value)
+    if constexpr (supports_warm_start<Tester>::value) {
       r = tester_(view, options_.test, warm_start(view, a, b));
-    else
+      if (!r.passes && cold_retry) r = tester_(view, options_.test);
+    } else {
       r = tester_(view, options_.test);
+    }
     ev.delta = r.delta;
     ev.passes = r.passes;
     if (!r.passes) return ev;
@@ -435,8 +439,9 @@ void absorb_small_pieces(Removal_state<Tester>& state, const Importance& importa
       int best = -1;
       Removal_evaluation best_ev;
       for (auto& [q, edges] : shared) {
-        if (state.known_failed_pair(p, q)) continue;
-        Removal_evaluation ev = state.evaluate(edges, std::min(p, q), std::max(p, q));
+        // Pairs that failed during removal are tried again, from a cold start too: a tiny
+        // piece left on the sheet is worse than one more flattening.
+        Removal_evaluation ev = state.evaluate(edges, std::min(p, q), std::max(p, q), true);
         ++result.tests;
         if (!ev.passes) state.remember_failed_pair(p, q);
         if (ev.passes && (best < 0 || ev.delta < best_ev.delta)) {
