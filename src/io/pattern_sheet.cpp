@@ -359,7 +359,13 @@ Pattern_sheet make_pattern_sheet(const Prepared_mesh& prepared,
     const double g = std::sqrt(grain.squared_length());
     const Vector_2 down = g > 0 ? -grain / g : Vector_2(0, -1);  // plush pile strokes down the toy
     // Short enough to stay inside most pieces: a grain line is only a direction.
-    const double half = std::min(0.3 * size, 40.0);
+    double half = std::min(0.3 * size, 40.0);
+    // Inside the sewing line (a branchy piece's interior point is near some outline).
+    for (int k = 0; k < 6; ++k) {
+      const Point_2 a = piece.label_at - half * down, b = piece.label_at + half * down;
+      if (inside(a, piece.sewing) && inside(b, piece.sewing)) break;
+      half *= 0.6;
+    }
     piece.grain_from = piece.label_at - half * down;
     piece.grain_to = piece.label_at + half * down;
   }
@@ -481,7 +487,12 @@ Pattern_sheet make_pattern_sheet(const Prepared_mesh& prepared,
     piece.cutting.clear();
     piece.min_x = piece.min_y = 1e300;
     piece.max_x = piece.max_y = -1e300;
-    for (const auto& path : cut) {
+    // The outer outline only: where the sewing line has a narrow bay its offset closes on
+    // itself, and the hole that leaves inside is no line to cut along.
+    ClipperLib::Paths outer;
+    for (const auto& path : cut)
+      if (ClipperLib::Orientation(path)) outer.push_back(path);
+    for (const auto& path : outer) {
       piece.cutting.push_back(from_clipper(path));
       for (const Point_2& q : piece.cutting.back()) {
         piece.min_x = std::min(piece.min_x, q.x());
