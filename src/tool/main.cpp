@@ -275,7 +275,9 @@ int run(Command_line& cl) {
     } else {
       pieces = std::move(developable.patches);
     }
-    finalized = plushseg::finalize_flattening(prepared, seams, pieces, cl.developable);
+    plushseg::Final_flattening_options final_options;
+    if (!removal) final_options.small_piece_faces = 0;  // local seams' pieces as they are, sewable
+    finalized = plushseg::finalize_flattening(prepared, seams, pieces, cl.developable, final_options);
     patches = pieces.size();
   } else {
     patches = plushseg::label_patches(mesh, seam_map, patch);
