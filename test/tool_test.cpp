@@ -111,7 +111,8 @@ TEST(Tool, SameOutputForAnyThreadCount) {
   Temporary_directory dir;
   ASSERT_EQ(run_tool(test::data_path("stuffedtoy.obj") + " -o " + dir.file("a") + " --threads 1", dir).status, 0);
   ASSERT_EQ(run_tool(test::data_path("stuffedtoy.obj") + " -o " + dir.file("b") + " --threads 2", dir).status, 0);
-  for (const char* name : {"seams.polylines.txt", "segmentation.ply"})
+  for (const char* name : {"seams.polylines.txt", "segmentation.ply", "patterns.obj", "patterns.svg",
+                           "patterns.pdf", "preview.png", "stages.png"})
     EXPECT_EQ(read_file(dir.file("a") + "/" + name), read_file(dir.file("b") + "/" + name)) << name;
 }
 

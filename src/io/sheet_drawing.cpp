@@ -303,6 +303,8 @@ std::size_t write_sheet_pdf(std::ostream& out, const Pattern_sheet& sheet, const
       write_to_stream, &out, page.width * points_per_mm, page.height * points_per_mm);
   cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_TITLE, (title + " sewing pattern").c_str());
   cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_CREATOR, "plushseg");
+  // No creation date: the same input gives the same bytes.
+  cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_CREATE_DATE, "");
   cairo_t* cr = cairo_create(surface);
   cairo_scale(cr, points_per_mm, points_per_mm);
 
