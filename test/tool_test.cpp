@@ -305,3 +305,55 @@ TEST(Tool, RejectsLengthsWithoutAUnitItKnows) {
   }
   EXPECT_FALSE(std::filesystem::exists(dir.file("out")));
 }
+
+// An icosahedron (edge 2) in OFF, its coordinates times `scale`, optionally with a fin: a
+// triangle on one of its edges, which makes that edge non-manifold.
+std::string icosahedron_off(double scale, bool fin) {
+  const double t = (1 + std::sqrt(5.0)) / 2;
+  const double v[12][3] = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
+                           {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  const int f[20][3] = {{0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+                        {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8},
+                        {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
+  std::ostringstream off;
+  off.precision(17);
+  off << "OFF\n" << 12 + fin << ' ' << 20 + fin << " 0\n";
+  for (const auto& p : v) off << p[0] * scale << ' ' << p[1] * scale << ' ' << p[2] * scale << '\n';
+  if (fin) off << 0 << ' ' << 5 * scale << ' ' << 5 * scale << '\n';
+  for (const auto& q : f) off << "3 " << q[0] << ' ' << q[1] << ' ' << q[2] << '\n';
+  if (fin) off << "3 0 11 12\n";
+  return off.str();
+}
+
+TEST(Tool, NonManifoldFinIsSplitOffAndItsBorderStays) {
+  // Regression: a border edge among the seams crashed seam removal.
+  Temporary_directory dir;
+  const Tool_run r = run_tool(dir.write("fin.off", icosahedron_off(50, true)) + " -o " + dir.file("out"), dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto report = nlohmann::json::parse(read_file(dir.file("out") + "/report.json"));
+  EXPECT_TRUE(report["final_flattening"]["checks"]["passed"].get<bool>());
+  EXPECT_GE(report["pieces"]["count"].get<int>(), 2);  // the fin is a piece of its own
+}
+
+TEST(Tool, HugeAndTinyFileUnitsAreDrawnAtAToySizeAndSaySo) {
+  Temporary_directory dir;
+  std::vector<nlohmann::json> reports;
+  for (const double scale : {1e6, 1e-6}) {
+    const std::string out = dir.file("out" + std::to_string(reports.size()));
+    const Tool_run r = run_tool(dir.write("ico.off", icosahedron_off(scale, false)) + " -o " + out, dir);
+    ASSERT_EQ(r.status, 0) << scale << ": " << r.err;
+    reports.push_back(nlohmann::json::parse(read_file(out + "/report.json")));
+    const auto& sheet = reports.back()["sheet"];
+    EXPECT_NE(sheet["note"].get<std::string>().find("use --size"), std::string::npos);
+    EXPECT_NEAR(sheet["millimetres_per_input_unit"].get<double>() * 2 * (1 + std::sqrt(5.0)) / 2 * scale, 300, 1e-6);
+  }
+  // The same pieces either way.
+  EXPECT_EQ(reports[0]["pieces"]["count"], reports[1]["pieces"]["count"]);
+  for (std::size_t k = 0; k < reports[0]["pieces"]["list"].size(); ++k)
+    EXPECT_EQ(reports[0]["pieces"]["list"][k]["faces"], reports[1]["pieces"]["list"][k]["faces"]);
+  // A size that would need a pallet of paper is refused before anything is written.
+  const Tool_run r = run_tool(dir.file("ico.off") + " --size 5000cm -o " + dir.file("huge"), dir);
+  EXPECT_EQ(r.status, 3) << r.err;
+  EXPECT_NE(r.err.find("smaller --size"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(dir.file("huge")));
+}

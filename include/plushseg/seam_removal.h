@@ -221,8 +221,11 @@ class Removal_state {
         current.importance = importance(mesh_, current.halfedges, weights_);
         std::sort(current.edges.begin(), current.edges.end());
         const Halfedge_index h = current.halfedges.front();
-        current.piece_a = face_piece_[mesh_.face(h)];
-        current.piece_b = face_piece_[mesh_.face(mesh_.opposite(h))];
+        auto piece_on = [&](Halfedge_index g) { return mesh_.is_border(g) ? -1 : face_piece_[mesh_.face(g)]; };
+        current.piece_a = piece_on(h);
+        current.piece_b = piece_on(mesh_.opposite(h));
+        // A mesh border is a cut that cannot be sewn shut.
+        if (current.piece_a < 0 || current.piece_b < 0) current.hard = true;
         out.push_back(std::move(current));
         current = Removal_segment();
       };

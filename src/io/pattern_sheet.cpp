@@ -492,6 +492,19 @@ Pattern_sheet make_pattern_sheet(const Prepared_mesh& prepared,
     ClipperLib::Paths outer;
     for (const auto& path : cut)
       if (ClipperLib::Orientation(path)) outer.push_back(path);
+    if (outer.empty()) {
+      // A piece smaller than Clipper's micrometre grid: its allowance is a square around it.
+      double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+      for (const Point_2& q : piece.sewing) {
+        x0 = std::min(x0, q.x());
+        y0 = std::min(y0, q.y());
+        x1 = std::max(x1, q.x());
+        y1 = std::max(y1, q.y());
+      }
+      const double a = options.allowance;
+      outer.push_back(to_clipper({Point_2(x0 - a, y0 - a), Point_2(x1 + a, y0 - a), Point_2(x1 + a, y1 + a),
+                                  Point_2(x0 - a, y1 + a)}));
+    }
     for (const auto& path : outer) {
       piece.cutting.push_back(from_clipper(path));
       for (const Point_2& q : piece.cutting.back()) {

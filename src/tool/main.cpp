@@ -298,8 +298,16 @@ int run(Command_line& cl) {
   std::size_t pdf_pages = 0;
   const plushseg::io::Page_format page = plushseg::io::page_format(cl.page);
   plushseg::io::Sheet_options sheet_options;
-  if (!cl.size.empty())
+  std::string sheet_note;
+  if (!cl.size.empty()) {
     sheet_options.millimetres_per_input_unit = *plushseg::tool::parse_length_mm(cl.size) / input_extent(prepared);
+  } else if (const double mm = input_extent(prepared); mm < 10 || mm > 5000) {
+    // File units taken as millimetres would make a toy nobody can sew (or print).
+    sheet_options.millimetres_per_input_unit = 300 / mm;
+    std::ostringstream note;
+    note << "in file units as millimetres the toy would be " << mm << " mm; drawn 300 mm instead (use --size)";
+    sheet_note = note.str();
+  }
   sheet_options.allowance = *plushseg::tool::parse_length_mm(cl.allowance);
   sheet_options.notch_spacing = *plushseg::tool::parse_length_mm(cl.notch_spacing);
   sheet_options.page_width = page.printable_width();
@@ -314,6 +322,10 @@ int run(Command_line& cl) {
     auto seam_vertices = mesh.property_map<plushseg::Vertex_index, bool>("v:seam").first;
     check = plushseg::check_patterns(mesh, seam_map, seam_vertices, pieces);
     sheet = plushseg::io::make_pattern_sheet(prepared, pieces, sheet_options);
+    const double pages = sheet.width * sheet.height / (page.printable_width() * page.printable_height());
+    if (pages > 2000)
+      throw plushseg::Input_error("at --size " + cl.size + " the sheet would fill about " +
+                                  std::to_string(std::lround(pages)) + " pages; choose a smaller --size");
     const std::string title = fs::path(cl.input).stem().string();
     {
       auto file = out.create("patterns.svg");
@@ -368,6 +380,7 @@ int run(Command_line& cl) {
     report["final_flattening"] = plushseg::tool::final_flattening_json(finalized, check);
     report["pieces"] = plushseg::tool::pieces_json(pieces, measures, cl.developable);
     report["sheet"] = plushseg::tool::sheet_json(sheet, sheet_options, page, pdf_pages);
+    if (!sheet_note.empty()) report["sheet"]["note"] = sheet_note;
   }
   std::vector<plushseg::Stage_timing> timings{{"load and prepare", load_seconds}};
   timings.insert(timings.end(), seams.timings.begin(), seams.timings.end());
