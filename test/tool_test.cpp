@@ -52,7 +52,7 @@ std::string read_file(const std::string& path) {
 TEST(Tool, StopAfterSeamsWritesTheThreeFiles) {
   Temporary_directory dir;
   const std::string out = dir.file("tri");
-  const Tool_run r = run_tool(test::data_path("triceratops.off") + " -o " + out + " --stop-after seams", dir);
+  const Tool_run r = run_tool(test::data_path("triceratops.off") + " -o " + out + " --stop-after seams --timings", dir);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.err, "");  // not a terminal: no progress bar
 
@@ -112,7 +112,7 @@ TEST(Tool, SameOutputForAnyThreadCount) {
   ASSERT_EQ(run_tool(test::data_path("stuffedtoy.obj") + " -o " + dir.file("a") + " --threads 1", dir).status, 0);
   ASSERT_EQ(run_tool(test::data_path("stuffedtoy.obj") + " -o " + dir.file("b") + " --threads 2", dir).status, 0);
   for (const char* name : {"seams.polylines.txt", "segmentation.ply", "patterns.obj", "patterns.svg",
-                           "patterns.pdf", "preview.png", "stages.png"})
+                           "patterns.pdf", "preview.png", "stages.png", "report.json"})
     EXPECT_EQ(read_file(dir.file("a") + "/" + name), read_file(dir.file("b") + "/" + name)) << name;
 }
 

@@ -56,6 +56,7 @@ struct Command_line {
   std::string ply_label_property = "label";
   bool no_skeleton = false;
   bool quiet = false;
+  bool timings = false;
   plushseg::Structural_seam_options structural;
   std::string composition = "product";
   plushseg::Developable_patch_options developable;
@@ -173,6 +174,8 @@ void add_options(CLI::App& app, Command_line& cl) {
                  "The toy's up axis in the file: grain lines follow it, pictures stand on it")
       ->check(CLI::IsMember({"x", "y", "z", "-x", "-y", "-z"}))
       ->capture_default_str();
+  app.add_flag("--timings", cl.timings,
+               "Seconds per stage in report.json (which then differs from run to run)");
   app.add_flag("-q,--quiet", cl.quiet, "No progress display");
   app.set_version_flag("--version", std::string("plushseg ") + PLUSHSEG_VERSION_STRING);
 }
@@ -385,7 +388,7 @@ int run(Command_line& cl) {
   std::vector<plushseg::Stage_timing> timings{{"load and prepare", load_seconds}};
   timings.insert(timings.end(), seams.timings.begin(), seams.timings.end());
   timings.push_back({"write outputs", write_seconds});
-  report["seconds"] = plushseg::tool::timings_json(timings);
+  if (cl.timings) report["seconds"] = plushseg::tool::timings_json(timings);
   {
     auto file = out.create("report.json");
     file << report.dump(2) << '\n';

@@ -47,7 +47,7 @@ Json structural_parameters_json(const Structural_seam_options& o) {
     j["sdf_clusters"] = o.sdf.clusters;
     j["sdf_smoothing_lambda"] = o.sdf.smoothing_lambda;
   }
-  j["threads"] = o.threads;
+  // No thread count: results do not depend on it, and the report is the same for any.
   return j;
 }
 
