@@ -357,3 +357,58 @@ TEST(Tool, HugeAndTinyFileUnitsAreDrawnAtAToySizeAndSaySo) {
   EXPECT_NE(r.err.find("smaller --size"), std::string::npos);
   EXPECT_FALSE(std::filesystem::exists(dir.file("huge")));
 }
+
+TEST(Tool, AwkwardSmallMeshesGetSewablePieces) {
+  Temporary_directory dir;
+  const std::string tetra = "OFF\n4 4 0\n0 0 0\n100 0 0\n0 100 0\n0 0 100\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  const std::string quad_cube =
+      "OFF\n8 6 0\n0 0 0\n90 0 0\n90 90 0\n0 90 0\n0 0 90\n90 0 90\n90 90 90\n0 90 90\n"
+      "4 0 3 2 1\n4 4 5 6 7\n4 0 1 5 4\n4 1 2 6 5\n4 2 3 7 6\n4 3 0 4 7\n";
+  const std::string open_square = "OFF\n4 2 0\n0 0 0\n100 0 0\n100 100 0\n0 100 0\n3 0 1 2\n3 0 2 3\n";
+  // Two icosahedra, the second with every third face turned the wrong way.
+  std::string two = icosahedron_off(40, false);
+  {
+    std::istringstream in(two);
+    std::string line;
+    std::vector<std::string> vertices, faces;
+    std::getline(in, line);
+    std::getline(in, line);
+    for (int i = 0; i < 12 && std::getline(in, line); ++i) vertices.push_back(line);
+    while (std::getline(in, line)) faces.push_back(line);
+    std::ostringstream out;
+    out << "OFF\n24 40 0\n";
+    for (const auto& v : vertices) out << v << '\n';
+    for (const auto& v : vertices) {
+      std::istringstream w(v);
+      double x, y, z;
+      w >> x >> y >> z;
+      out << x + 300 << ' ' << y << ' ' << z << '\n';
+    }
+    for (const auto& f : faces) out << f << '\n';
+    for (std::size_t k = 0; k < faces.size(); ++k) {
+      std::istringstream w(faces[k]);
+      int n, a, b, c;
+      w >> n >> a >> b >> c;
+      if (k % 3 == 0) std::swap(b, c);
+      out << "3 " << a + 12 << ' ' << b + 12 << ' ' << c + 12 << '\n';
+    }
+    two = out.str();
+  }
+  struct Case {
+    std::string name, contents;
+    int min_pieces;
+  };
+  for (const Case& c : std::vector<Case>{{"tetrahedron.off", tetra, 1},
+                                         {"quad_cube.off", quad_cube, 1},
+                                         {"open_square.off", open_square, 1},
+                                         {"two_icosahedra.off", two, 2}}) {
+    const std::string out = dir.file(c.name + ".out");
+    const Tool_run r = run_tool(dir.write(c.name, c.contents) + " -o " + out, dir);
+    ASSERT_EQ(r.status, 0) << c.name << ": " << r.err;
+    const auto report = nlohmann::json::parse(read_file(out + "/report.json"));
+    EXPECT_GE(report["pieces"]["count"].get<int>(), c.min_pieces) << c.name;
+    EXPECT_TRUE(report["final_flattening"]["checks"]["passed"].get<bool>()) << c.name;
+    EXPECT_TRUE(report["sheet"]["pieces_disjoint"].get<bool>()) << c.name;
+    EXPECT_GE(report["sheet"]["pdf_pages"].get<int>(), 2) << c.name;
+  }
+}
