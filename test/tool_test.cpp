@@ -412,3 +412,12 @@ TEST(Tool, AwkwardSmallMeshesGetSewablePieces) {
     EXPECT_GE(report["sheet"]["pdf_pages"].get<int>(), 2) << c.name;
   }
 }
+
+TEST(Tool, RefusesUpFrontWhatDoesNotFitInMemory) {
+  Temporary_directory dir;
+  const std::string tri = test::data_path("triceratops.off");
+  const Tool_run r = run_tool(tri + " --memory-limit 50 -o " + dir.file("out"), dir);
+  EXPECT_EQ(r.status, 3) << r.err;
+  EXPECT_NE(r.err.find("5660 faces need about 75 MB, but only 50 MB are available"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("out")));
+}

@@ -57,6 +57,7 @@ struct Command_line {
   bool no_skeleton = false;
   bool quiet = false;
   bool timings = false;
+  double memory_limit = 0;  // MB; 0: what the machine has available
   plushseg::Structural_seam_options structural;
   std::string composition = "product";
   plushseg::Developable_patch_options developable;
@@ -176,6 +177,10 @@ void add_options(CLI::App& app, Command_line& cl) {
       ->capture_default_str();
   app.add_flag("--timings", cl.timings,
                "Seconds per stage in report.json (which then differs from run to run)");
+  app.add_option("--memory-limit", cl.memory_limit,
+                 "Megabytes the run may use (default: what is available); larger inputs are "
+                 "refused up front")
+      ->check(non_negative);
   app.add_flag("-q,--quiet", cl.quiet, "No progress display");
   app.set_version_flag("--version", std::string("plushseg ") + PLUSHSEG_VERSION_STRING);
 }
@@ -203,6 +208,31 @@ plushseg::Vector_3 up_axis(const std::string& name) {
   const double sign = name[0] == '-' ? -1 : 1;
   const char axis = name.back();
   return plushseg::Vector_3(axis == 'x' ? sign : 0, axis == 'y' ? sign : 0, axis == 'z' ? sign : 0);
+}
+
+// Peak memory of a whole run, from the data meshes (bear, 27.6k faces: 42 MB; armadillo,
+// 52k faces: 74 MB) with room to spare: 64 MB + 2 kB per face.
+double needed_megabytes(std::size_t faces) { return 64 + 2.0 * static_cast<double>(faces) / 1024; }
+
+// MemAvailable from /proc/meminfo, in MB; 0 if it cannot be read.
+double available_megabytes() {
+  std::ifstream in("/proc/meminfo");
+  std::string key;
+  double kb = 0;
+  std::string unit;
+  while (in >> key >> kb >> unit)
+    if (key == "MemAvailable:") return kb / 1024;
+  return 0;
+}
+
+// Says up front, before hours of work, that the input is larger than the memory allows.
+void check_memory(const Command_line& cl, std::size_t faces) {
+  const double limit = cl.memory_limit > 0 ? cl.memory_limit : available_megabytes();
+  const double needed = needed_megabytes(faces);
+  if (limit > 0 && needed > limit)
+    throw plushseg::Input_error(cl.input + ": " + std::to_string(faces) + " faces need about " +
+                                std::to_string(std::lround(needed)) + " MB, but only " +
+                                std::to_string(std::lround(limit)) + " MB are available");
 }
 
 int run(Command_line& cl) {
@@ -236,6 +266,7 @@ int run(Command_line& cl) {
   plushseg::internal::report_progress(progress, "load", 0.0);
   plushseg::Prepared_mesh prepared = plushseg::load_mesh(cl.input, read);
   const double load_seconds = std::chrono::duration<double>(clock::now() - start).count();
+  check_memory(cl, prepared.mesh.number_of_faces());
 
   plushseg::Structural_seams seams;
   try {
