@@ -421,3 +421,26 @@ TEST(Tool, RefusesUpFrontWhatDoesNotFitInMemory) {
   EXPECT_NE(r.err.find("5660 faces need about 75 MB, but only 50 MB are available"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir.file("out")));
 }
+
+TEST(Tool, AnInterruptedRunLeavesTheOutputAsItWasAndTheNextCleansUp) {
+  Temporary_directory dir;
+  const std::string out = dir.file("out");
+  std::filesystem::create_directories(out);
+  dir.write("out/report.json", "{\"earlier\": true}\n");
+  // Start a long run, stop it hard while it works, and look.
+  const std::string command = std::string(PLUSHSEG_TOOL_PATH) + " " + test::data_path("armadillo.off") + " -q -o " +
+                              out + " > /dev/null 2>&1 & pid=$!; sleep 1; kill -KILL $pid; wait $pid";
+  EXPECT_NE(std::system(command.c_str()), 0);
+  EXPECT_EQ(read_file(out + "/report.json"), "{\"earlier\": true}\n");
+  std::size_t entries = 0;
+  for (const auto& e : std::filesystem::directory_iterator(out)) entries += e.is_regular_file();
+  EXPECT_EQ(entries, 1u);
+  // The next run into the same place removes what the killed one staged.
+  ASSERT_EQ(run_tool(dir.write("tet.off", "OFF\n4 4 0\n0 0 0\n100 0 0\n0 100 0\n0 0 100\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n") +
+                         " -o " + out,
+                     dir)
+                .status,
+            0);
+  for (const auto& e : std::filesystem::directory_iterator(dir.path()))
+    EXPECT_EQ(e.path().filename().string().find(".partial-"), std::string::npos) << e.path();
+}

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <system_error>
 
+#include <cerrno>
+#include <csignal>
 #include <unistd.h>
 
 namespace plushseg::io {
@@ -18,9 +20,19 @@ Output_directory::Output_directory(fs::path directory) : directory_(std::move(di
   if (fs::exists(directory_, ec) && !fs::is_directory(directory_, ec))
     throw std::runtime_error(directory_.string() + ": exists and is not a directory");
   fs::create_directories(parent, ec);
-  staging_ = parent / ("." + directory_.filename().string() + ".partial-" +
-                       std::to_string(static_cast<long>(::getpid())));
+  const std::string prefix = "." + directory_.filename().string() + ".partial-";
+  staging_ = parent / (prefix + std::to_string(static_cast<long>(::getpid())));
   fs::remove_all(staging_, ec);
+  // What an interrupted run (killed, out of power) left behind: staging directories of
+  // processes that no longer exist.
+  for (const auto& entry : fs::directory_iterator(parent, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    const std::string digits = name.substr(prefix.size());
+    if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9) continue;
+    const pid_t pid = static_cast<pid_t>(std::stol(digits));
+    if (::kill(pid, 0) != 0 && errno == ESRCH) fs::remove_all(entry.path(), ec);
+  }
   if (!fs::create_directory(staging_, ec))
     throw std::runtime_error(staging_.string() + ": cannot create the staging directory (" +
                              ec.message() + ")");
