@@ -235,15 +235,7 @@ inline Flattening_monitor decision_monitor(const Patch_view& patch, const Patch_
       const double r = g.area[f] > 0 ? a2 / g.area[f] - 1 : 0.0;
       worst = std::max(worst, test.measure == Area_measure::absolute ? std::abs(r) : r);
     }
-    bool lengths_ok = true;
-    for (const Run_target& r : runs) {
-      double current = 0;
-      for (const auto& [a, b] : r.edges) current += (uv[a] - uv[b]).norm();
-      if (std::abs(current - r.length) > run_tolerance * r.length) {
-        lengths_ok = false;
-        break;
-      }
-    }
+    const bool lengths_ok = worst_run_error(runs, uv) <= run_tolerance;
     if (!flipped && worst <= test.threshold && lengths_ok) return true;
     return iteration >= patience && worst > hopeless * test.threshold;
   };
@@ -267,19 +259,8 @@ class Arap_tester {
   double run_tolerance = 0.002;
 
   std::vector<Run_target> runs(const Patch_view& p) const {
-    std::vector<Run_target> out;
-    if (run_length_weight <= 0) return out;
-    for (const auto& run : p.boundary_runs()) {
-      Run_target r;
-      r.length = 0;
-      for (Halfedge_index h : run) {
-        const int a = p.wedge_at_source(h), b = p.wedge_at_target(h);
-        r.edges.emplace_back(a, b);
-        r.length += std::sqrt(CGAL::squared_distance(p.point(a), p.point(b)));
-      }
-      out.push_back(std::move(r));
-    }
-    return out;
+    if (run_length_weight <= 0) return {};
+    return boundary_run_targets(p);
   }
 
   Developability_result operator()(const Patch_view& patch,

@@ -107,26 +107,8 @@ inline Final_flattening_result equalize_seam_lengths(const Surface_mesh& mesh, S
     const Patch_view view(mesh, seams, seam_vertices, p.faces);
     const Patch_geometry g(view);
     // Every side of every seam segment at its 3D length.
-    std::vector<Run_target> runs;
-    for (const auto& run : view.boundary_runs()) {
-      Run_target r;
-      r.length = 0;
-      for (Halfedge_index h : run) {
-        const int a = view.wedge_at_source(h), b = view.wedge_at_target(h);
-        r.edges.emplace_back(a, b);
-        r.length += std::sqrt(CGAL::squared_distance(view.point(a), view.point(b)));
-      }
-      runs.push_back(std::move(r));
-    }
-    auto run_error = [&runs](const std::vector<Eigen::Vector2d>& uv) {
-      double worst = 0;
-      for (const Run_target& r : runs) {
-        double current = 0;
-        for (const auto& [a, b] : r.edges) current += (uv[a] - uv[b]).norm();
-        worst = std::max(worst, std::abs(current - r.length) / r.length);
-      }
-      return worst;
-    };
+    const std::vector<Run_target> runs = boundary_run_targets(view);
+    auto run_error = [&runs](const std::vector<Eigen::Vector2d>& uv) { return worst_run_error(runs, uv); };
     Arap_options arap;
     arap.iterations = options.interior_iterations;
     arap.tolerance = 1e-9;

@@ -274,6 +274,34 @@ struct Run_target {
   double length;
 };
 
+/// Every side of every seam segment of the patch (Patch_view::boundary_runs()), as a target
+/// at its 3D length.
+inline std::vector<Run_target> boundary_run_targets(const Patch_view& view) {
+  std::vector<Run_target> out;
+  for (const auto& run : view.boundary_runs()) {
+    Run_target r;
+    r.length = 0;
+    for (Halfedge_index h : run) {
+      const int a = view.wedge_at_source(h), b = view.wedge_at_target(h);
+      r.edges.emplace_back(a, b);
+      r.length += std::sqrt(CGAL::squared_distance(view.point(a), view.point(b)));
+    }
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+/// The largest |L − target| / target over the runs, L a run's length in `uv`.
+inline double worst_run_error(const std::vector<Run_target>& runs, const std::vector<Eigen::Vector2d>& uv) {
+  double worst = 0;
+  for (const Run_target& r : runs) {
+    double current = 0;
+    for (const auto& [a, b] : r.edges) current += (uv[a] - uv[b]).norm();
+    worst = std::max(worst, std::abs(current - r.length) / r.length);
+  }
+  return worst;
+}
+
 /// Called with the layout before the first iteration and after each one; returning true stops
 /// the iterations there.
 using Flattening_monitor = std::function<bool(const std::vector<Eigen::Vector2d>& uv, std::size_t iteration)>;

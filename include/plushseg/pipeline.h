@@ -240,6 +240,27 @@ auto with_tester(const Developable_patch_options& options, Run&& run) {
   return run(tester);
 }
 
+// The named maps the stages after local seams share on the mesh.
+struct Seam_maps {
+  Seam_edge_map seams;
+  Seam_vertex_map seam_vertices;
+  Surface_mesh::Property_map<Edge_index, bool> hard;
+  Surface_mesh::Property_map<Edge_index, double> weight;
+  explicit Seam_maps(Surface_mesh& mesh)
+      : seams(mesh.add_property_map<Edge_index, bool>("e:seam", false).first),
+        seam_vertices(mesh.add_property_map<Vertex_index, bool>("v:seam", false).first),
+        hard(mesh.add_property_map<Edge_index, bool>("e:hard_seam", false).first),
+        weight(mesh.add_property_map<Edge_index, double>("e:weight", 1.0).first) {}
+};
+
+// The test the stages after local seams run: h a hair under the user's (as in
+// generate_developable_patches()).
+inline Developability_options stage_test(const Developable_patch_options& options) {
+  Developability_options test = options.local.test;
+  test.threshold *= 1 - 1e-6;
+  return test;
+}
+
 // Writes "f:patch" from the pieces.
 inline void label_faces_by_piece(Surface_mesh& mesh, const std::vector<Flattened_patch>& pieces) {
   auto patch = mesh.add_property_map<Face_index, std::size_t>("f:patch", 0).first;
@@ -296,18 +317,14 @@ inline Seam_removal_result remove_unneeded_seams(Prepared_mesh& prepared, Struct
                                                  const Progress_callback& progress = {}) {
   Surface_mesh& mesh = prepared.mesh;
   internal::Stage_timer timer(structural.timings);
-  auto seams = mesh.add_property_map<Edge_index, bool>("e:seam", false).first;
-  auto seam_vertices = mesh.add_property_map<Vertex_index, bool>("v:seam", false).first;
-  auto hard = mesh.add_property_map<Edge_index, bool>("e:hard_seam", false).first;
-  const auto weight = mesh.add_property_map<Edge_index, double>("e:weight", 1.0).first;
+  const internal::Seam_maps m(mesh);
   Seam_removal_options removal = options.removal;
-  removal.test = patch_options.local.test;
-  removal.test.threshold *= 1 - 1e-6;  // as in generate_developable_patches()
+  removal.test = internal::stage_test(patch_options);
   auto run = [&](const auto& tester) {
     if (options.strategy == Strategy_kind::greedy)
-      return remove_seams(mesh, seams, seam_vertices, hard, weight, std::move(developable.patches),
+      return remove_seams(mesh, m.seams, m.seam_vertices, m.hard, m.weight, std::move(developable.patches),
                           tester, removal, Greedy_removal{}, Mean_unnaturalness{}, progress);
-    return remove_seams(mesh, seams, seam_vertices, hard, weight, std::move(developable.patches),
+    return remove_seams(mesh, m.seams, m.seam_vertices, m.hard, m.weight, std::move(developable.patches),
                         tester, removal, Smallest_first_removal{}, Mean_unnaturalness{}, progress);
   };
   Seam_removal_result result = internal::with_tester(patch_options, run);
@@ -326,14 +343,10 @@ inline Seam_straightening_result straighten_piece_seams(Prepared_mesh& prepared,
                                                         Seam_straightening_options options = {}) {
   Surface_mesh& mesh = prepared.mesh;
   internal::Stage_timer timer(structural.timings);
-  auto seams = mesh.add_property_map<Edge_index, bool>("e:seam", false).first;
-  auto seam_vertices = mesh.add_property_map<Vertex_index, bool>("v:seam", false).first;
-  const auto hard = mesh.add_property_map<Edge_index, bool>("e:hard_seam", false).first;
-  const auto weight = mesh.add_property_map<Edge_index, double>("e:weight", 1.0).first;
-  options.test = patch_options.local.test;
-  options.test.threshold *= 1 - 1e-6;  // as in generate_developable_patches()
+  const internal::Seam_maps m(mesh);
+  options.test = internal::stage_test(patch_options);
   const Seam_straightening_result result = internal::with_tester(patch_options, [&](const auto& tester) {
-    return straighten_seams(mesh, seams, seam_vertices, hard, weight, pieces, tester, options);
+    return straighten_seams(mesh, m.seams, m.seam_vertices, m.hard, m.weight, pieces, tester, options);
   });
   internal::label_faces_by_piece(mesh, pieces);
   timer.lap("seam straightening");
@@ -350,16 +363,12 @@ inline Final_flattening_result finalize_flattening(Prepared_mesh& prepared, Stru
                                                    Final_flattening_options options = {}) {
   Surface_mesh& mesh = prepared.mesh;
   internal::Stage_timer timer(structural.timings);
-  auto seams = mesh.add_property_map<Edge_index, bool>("e:seam", false).first;
-  auto seam_vertices = mesh.add_property_map<Vertex_index, bool>("v:seam", false).first;
-  const auto weight = mesh.add_property_map<Edge_index, double>("e:weight", 1.0).first;
-  options.test = patch_options.local.test;
-  options.test.threshold *= 1 - 1e-6;  // as in generate_developable_patches()
+  const internal::Seam_maps m(mesh);
+  options.test = internal::stage_test(patch_options);
   options.local = patch_options.local;
-  const auto hard = mesh.add_property_map<Edge_index, bool>("e:hard_seam", false).first;
   const Final_flattening_result result = internal::with_tester(patch_options, [&](const auto& tester) {
-    Final_flattening_result r = finalize_pieces(mesh, seams, seam_vertices, weight, pieces, tester, options);
-    absorb_small_final_pieces(mesh, seams, seam_vertices, hard, weight, pieces, tester, options, r);
+    Final_flattening_result r = finalize_pieces(mesh, m.seams, m.seam_vertices, m.weight, pieces, tester, options);
+    absorb_small_final_pieces(mesh, m.seams, m.seam_vertices, m.hard, m.weight, pieces, tester, options, r);
     return r;
   });
   internal::label_faces_by_piece(mesh, pieces);
