@@ -22,6 +22,8 @@ option(PLUSHSEG_BUILD_TESTS "Build the tests" ON)
 option(PLUSHSEG_BUILD_EXAMPLES "Build the examples" ON)
 option(PLUSHSEG_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(PLUSHSEG_USE_TBB "Run independent work in parallel with TBB when it is found" ON)
+option(PLUSHSEG_BUILD_FUZZERS "Build the libFuzzer targets (Clang only; the debug preset)" OFF)
+set(PLUSHSEG_FUZZ_SECONDS 60 CACHE STRING "How long CTest runs each fuzz target")
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 
@@ -60,11 +62,20 @@ if(PLUSHSEG_WITH_TBB)
   target_link_libraries(plushseg INTERFACE CGAL::TBB_support)
 endif()
 
+if(PLUSHSEG_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "PLUSHSEG_BUILD_FUZZERS needs Clang (libFuzzer); this is ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  # Coverage feedback from every project target, not only the fuzz targets' own files.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 # The costly CGAL instantiations, compiled once for the project's own targets.
 add_subdirectory(src)
 
 if(BUILD_TESTING AND PLUSHSEG_BUILD_TESTS)
   add_subdirectory(test)
+  add_subdirectory(fuzz)
 endif()
 if(PLUSHSEG_BUILD_EXAMPLES)
   add_subdirectory(examples)
