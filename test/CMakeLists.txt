@@ -14,6 +14,7 @@ add_executable(plushseg_tests
   patches_and_seam_graph_test.cpp
   developability_test.cpp
   seam_removal_test.cpp
+  simplification_test.cpp
   pattern_sheet_test.cpp
   tool_test.cpp)
 # libxml2 parses the SVG in the sheet tests.

@@ -444,3 +444,39 @@ TEST(Tool, AnInterruptedRunLeavesTheOutputAsItWasAndTheNextCleansUp) {
   for (const auto& e : std::filesystem::directory_iterator(dir.path()))
     EXPECT_EQ(e.path().filename().string().find(".partial-"), std::string::npos) << e.path();
 }
+
+TEST(Tool, TargetFacesSegmentsACopyAndCutsTheOriginal) {
+  Temporary_directory dir;
+  const std::string out = dir.file("tri");
+  const Tool_run r = run_tool(test::data_path("triceratops.off") + " -o " + out + " --target-faces 2000", dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto report = nlohmann::json::parse(read_file(out + "/report.json"));
+  const auto& simplification = report["simplification"];
+  EXPECT_EQ(simplification["target_faces"], 2000);
+  EXPECT_LE(simplification["faces"].get<std::size_t>(), 2002u);
+  EXPECT_GE(simplification["pieces_found"].get<std::size_t>(), 1u);
+  EXPECT_TRUE(report["final_flattening"]["checks"]["passed"].get<bool>());
+  EXPECT_LE(report["pieces"]["worst_delta"].get<double>(), 0.05);
+  // The pieces are the original's: every one of its faces is in the segmentation and the patterns.
+  Surface_mesh segmentation;
+  std::ifstream ply(out + "/segmentation.ply", std::ios::binary);
+  ASSERT_TRUE(CGAL::IO::read_PLY(ply, segmentation));
+  EXPECT_EQ(segmentation.number_of_faces(), 5660u);
+  std::size_t pattern_faces = 0;
+  std::istringstream lines(read_file(out + "/patterns.obj"));
+  for (std::string line; std::getline(lines, line);) pattern_faces += line.rfind("f ", 0) == 0;
+  EXPECT_EQ(pattern_faces, 5660u);
+
+  // Every stage to stop after works on a copy too; a mesh already small enough is not simplified.
+  for (const char* stage : {"seams", "local"}) {
+    const Tool_run s = run_tool(test::data_path("triceratops.off") + " -o " + dir.file(stage) +
+                                    " --target-faces 2000 --stop-after " + stage, dir);
+    ASSERT_EQ(s.status, 0) << stage << ": " << s.err;
+    const auto j = nlohmann::json::parse(read_file(dir.file(stage) + "/report.json"));
+    EXPECT_GE(j["simplification"]["pieces_on_original"].get<std::size_t>(), 1u) << stage;
+  }
+  const Tool_run whole = run_tool(test::data_path("triceratops.off") + " -o " + dir.file("whole") +
+                                      " --stop-after seams --target-faces 10000", dir);
+  ASSERT_EQ(whole.status, 0) << whole.err;
+  EXPECT_FALSE(nlohmann::json::parse(read_file(dir.file("whole") + "/report.json")).contains("simplification"));
+}

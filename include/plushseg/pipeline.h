@@ -24,9 +24,11 @@
 #include <plushseg/local_seams.h>
 #include <plushseg/errors.h>
 #include <plushseg/mesh_preparation.h>
+#include <plushseg/internal/cheapest_path.h>
 #include <plushseg/patches.h>
 #include <plushseg/progress.h>
 #include <plushseg/sdf_seams.h>
+#include <plushseg/simplification.h>
 #include <plushseg/seam_removal.h>
 #include <plushseg/skeleton.h>
 
@@ -122,34 +124,25 @@ inline std::vector<std::vector<Vertex_index>> working_vertex_chains(
   return result;
 }
 
-/// Stages 1–4 on a prepared mesh: conformal factor and extrema, curvature, skeleton and bone
-/// weights, appearance weight, candidate seams, hard seams.
-/// \throw Input_error for unusable seam chains or user skeletons; Solver_error if a solve
-///        fails (a failing skeletonisation is not an error: it is skipped with a note).
-inline Structural_seams generate_structural_seams(Prepared_mesh& prepared,
-                                                  const Structural_seam_options& options = {},
-                                                  const Progress_callback& progress = {}) {
+namespace internal {
+// Mean curvature, the skeleton (the caller's, `given`, or extracted) and bone weights, and
+// the appearance weight W on the mesh: what the seam paths and every later cut follow.
+inline void compute_appearance_weight(Prepared_mesh& prepared, const Structural_seam_options& options,
+                                      Structural_seams& result, Stage_timer& timer,
+                                      const Skeleton* given = nullptr) {
   Surface_mesh& mesh = prepared.mesh;
-  Structural_seams result;
-  internal::Stage_timer timer(result.timings);
-
-  internal::report_progress(progress, "conformal factor", 0.0);
-  auto phi = mesh.add_property_map<Vertex_index, double>("v:conformal_factor", 0.0).first;
-  compute_conformal_factor(mesh, phi);
-  result.extrema = find_conformal_extrema(mesh, phi, options.extrema);
-  timer.lap("conformal factor");
-
-  internal::report_progress(progress, "curvature", 0.0);
   auto curvature = mesh.add_property_map<Vertex_index, double>("v:mean_curvature", 0.0).first;
   compute_mean_curvature(mesh, curvature);
   timer.lap("mean curvature");
 
-  internal::report_progress(progress, "skeleton", 0.0);
   if (options.user_skeleton) {
     for (const Bone& bone : options.user_skeleton->bones)
       result.skeleton.bones.push_back({prepared.normalization.to_working(bone.head),
                                        prepared.normalization.to_working(bone.tail)});
     result.vertex_bone = nearest_bones(mesh, result.skeleton);
+  } else if (given) {
+    result.skeleton = *given;
+    if (!result.skeleton.bones.empty()) result.vertex_bone = nearest_bones(mesh, result.skeleton);
   } else if (options.use_skeleton) {
     try {
       Skeleton_extraction extraction = extract_skeleton(mesh, options.skeleton);
@@ -178,15 +171,15 @@ inline Structural_seams generate_structural_seams(Prepared_mesh& prepared,
   compute_appearance_weights(mesh, curvature, result.skeleton, result.bone_weights, weight,
                              options.weight);
   timer.lap("edge weights");
+}
 
+// The user's hard seams: vertex chains and label boundaries (both seams and hard seams).
+inline void add_hard_seams(Prepared_mesh& prepared, const Structural_seam_options& options,
+                           Structural_seams& result) {
+  Surface_mesh& mesh = prepared.mesh;
+  const auto weight = mesh.add_property_map<Edge_index, double>("e:weight", 1.0).first;
   auto seams = mesh.add_property_map<Edge_index, bool>("e:seam", false).first;
   auto hard = mesh.add_property_map<Edge_index, bool>("e:hard_seam", false).first;
-  Shortest_path_seam_options path_options;
-  path_options.threads = options.threads;
-  result.path_seam_edges =
-      add_shortest_path_seams(mesh, result.extrema, weight, seams, path_options, progress).seam_edges;
-  timer.lap("candidate seams");
-
   if (!options.seam_chains.empty())
     result.chain_seam_edges = add_vertex_chain_seams(
         mesh, working_vertex_chains(prepared, options.seam_chains), weight, seams, hard);
@@ -194,16 +187,139 @@ inline Structural_seams generate_structural_seams(Prepared_mesh& prepared,
     auto [labels, has_labels] = mesh.property_map<Face_index, int>("f:input_label");
     if (has_labels) result.label_seam_edges = add_label_boundary_seams(mesh, labels, seams, hard);
   }
+}
+
+inline void count_seam_edges(const Surface_mesh& mesh, Structural_seams& result) {
+  const auto seams = mesh.property_map<Edge_index, bool>("e:seam").first;
+  const auto hard = mesh.property_map<Edge_index, bool>("e:hard_seam").first;
+  result.seam_edges = result.hard_seam_edges = 0;
+  for (Edge_index e : mesh.edges()) {
+    if (seams[e]) ++result.seam_edges;
+    if (hard[e]) ++result.hard_seam_edges;
+  }
+}
+}  // namespace internal
+
+/// Stages 1–4 on a prepared mesh: conformal factor and extrema, curvature, skeleton and bone
+/// weights, appearance weight, candidate seams, hard seams.
+/// \throw Input_error for unusable seam chains or user skeletons; Solver_error if a solve
+///        fails (a failing skeletonisation is not an error: it is skipped with a note).
+inline Structural_seams generate_structural_seams(Prepared_mesh& prepared,
+                                                  const Structural_seam_options& options = {},
+                                                  const Progress_callback& progress = {}) {
+  Surface_mesh& mesh = prepared.mesh;
+  Structural_seams result;
+  internal::Stage_timer timer(result.timings);
+
+  internal::report_progress(progress, "conformal factor", 0.0);
+  auto phi = mesh.add_property_map<Vertex_index, double>("v:conformal_factor", 0.0).first;
+  compute_conformal_factor(mesh, phi);
+  result.extrema = find_conformal_extrema(mesh, phi, options.extrema);
+  timer.lap("conformal factor");
+
+  internal::report_progress(progress, "skeleton", 0.0);
+  internal::compute_appearance_weight(prepared, options, result, timer);
+
+  const auto weight = mesh.add_property_map<Edge_index, double>("e:weight", 1.0).first;
+  auto seams = mesh.add_property_map<Edge_index, bool>("e:seam", false).first;
+  Shortest_path_seam_options path_options;
+  path_options.threads = options.threads;
+  result.path_seam_edges =
+      add_shortest_path_seams(mesh, result.extrema, weight, seams, path_options, progress).seam_edges;
+  timer.lap("candidate seams");
+
+  internal::add_hard_seams(prepared, options, result);
   if (options.sdf_seams) {
     internal::report_progress(progress, "segmentation seams", 0.0);
     result.sdf_seam_edges = add_sdf_segmentation_seams(mesh, seams, options.sdf);
   }
   timer.lap("constraint seams");
+  internal::count_seam_edges(mesh, result);
+  return result;
+}
 
-  for (Edge_index e : mesh.edges()) {
-    if (seams[e]) ++result.seam_edges;
-    if (hard[e]) ++result.hard_seam_edges;
+/// Stages 1–4 for a mesh whose pieces were found on a simplified copy (simplify_mesh(), for
+/// inputs too large to segment whole): W on `original` from its own curvature and the copy's
+/// skeleton, the hard seams of `options` (vertex chains apply here exactly, on the original's
+/// numbering; label boundaries are the same edges in both meshes), and the copy's pieces
+/// carried over. Every face takes the piece ("f:patch" of the copy) of the copy's face
+/// nearest its centroid, each piece is made one region (make_labels_connected()), and the
+/// seams inside a piece (darts, the cuts that made it a disc) become cheapest paths under W
+/// between the original's vertices nearest their ends. The copy's extrema go to the nearest
+/// vertices too. Follow with generate_developable_patches() on `original` (it makes the
+/// pieces discs and splits what the finer surface fails) and remove_unneeded_seams().
+/// \throw Invalid_argument when the copy has no "f:patch" and "e:seam" maps.
+inline Structural_seams transfer_seams(Prepared_mesh& original, const Prepared_mesh& simplified,
+                                       const Structural_seams& simplified_seams,
+                                       const Structural_seam_options& options = {}) {
+  Surface_mesh& mesh = original.mesh;
+  const Surface_mesh& copy = simplified.mesh;
+  const auto [copy_piece, has_piece] = copy.property_map<Face_index, std::size_t>("f:patch");
+  const auto [copy_seams, has_seams] = copy.property_map<Edge_index, bool>("e:seam");
+  if (!has_piece || !has_seams)
+    throw Invalid_argument("transfer_seams: the simplified mesh has no \"f:patch\" and \"e:seam\" maps");
+  Structural_seams result;
+  internal::Stage_timer timer(result.timings);
+  internal::compute_appearance_weight(original, options, result, timer, &simplified_seams.skeleton);
+  auto seams = mesh.add_property_map<Edge_index, bool>("e:seam", false).first;
+  const auto hard = mesh.add_property_map<Edge_index, bool>("e:hard_seam", false).first;
+  internal::add_hard_seams(original, options, result);
+
+  std::vector<Point_3> centroids;
+  centroids.reserve(mesh.number_of_faces());
+  for (Face_index f : mesh.faces()) {
+    const Halfedge_index h = mesh.halfedge(f);
+    centroids.push_back(CGAL::centroid(mesh.point(mesh.source(h)), mesh.point(mesh.target(h)),
+                                       mesh.point(mesh.target(mesh.next(h)))));
   }
+  const std::vector<Face_index> nearest = nearest_faces(copy, centroids);
+  std::vector<std::size_t> piece(mesh.number_of_faces());
+  for (Face_index f : mesh.faces()) piece[f] = copy_piece[nearest[f]];
+  make_labels_connected(mesh, hard, piece);
+  for (Edge_index e : mesh.edges()) {
+    const Halfedge_index h = mesh.halfedge(e);
+    if (mesh.is_border(e) || seams[e] || piece[mesh.face(h)] == piece[mesh.face(mesh.opposite(h))]) continue;
+    seams[e] = true;
+    ++result.path_seam_edges;
+  }
+
+  // Seams inside a piece end inside it, so they are no boundary between pieces: trace them.
+  std::vector<Point_3> ends;
+  std::vector<Edge_index> slits;
+  for (Edge_index e : copy.edges()) {
+    if (!copy_seams[e] || copy.is_border(e)) continue;
+    const Halfedge_index h = copy.halfedge(e);
+    if (copy_piece[copy.face(h)] != copy_piece[copy.face(copy.opposite(h))]) continue;
+    slits.push_back(e);
+    ends.push_back(copy.point(copy.source(h)));
+    ends.push_back(copy.point(copy.target(h)));
+  }
+  for (Vertex_index v : simplified_seams.extrema) ends.push_back(copy.point(v));
+  const std::vector<Face_index> end_faces = nearest_faces(mesh, ends);
+  std::vector<Vertex_index> end_vertices;
+  for (std::size_t i = 0; i < ends.size(); ++i) {
+    Vertex_index best;
+    double best_distance = std::numeric_limits<double>::infinity();
+    for (Vertex_index v : CGAL::vertices_around_face(mesh.halfedge(end_faces[i]), mesh))
+      if (const double d = CGAL::squared_distance(mesh.point(v), ends[i]); d < best_distance) best = v, best_distance = d;
+    end_vertices.push_back(best);
+  }
+  const auto weight = mesh.property_map<Edge_index, double>("e:weight").first;
+  internal::Path_workspace work;
+  for (std::size_t i = 0; i < slits.size(); ++i) {
+    const Vertex_index s = end_vertices[2 * i], t = end_vertices[2 * i + 1];
+    if (s == t) continue;
+    const auto path = internal::cheapest_path(
+        mesh, s, t, [&](Edge_index e) { return !mesh.is_border(e); }, [](Vertex_index) { return true; },
+        [&](Edge_index e) { return weight[e]; }, work);
+    for (Halfedge_index h : path)
+      if (!seams[mesh.edge(h)]) seams[mesh.edge(h)] = true, ++result.path_seam_edges;
+  }
+  result.extrema.assign(end_vertices.begin() + 2 * static_cast<std::ptrdiff_t>(slits.size()), end_vertices.end());
+  result.notes.push_back("pieces found on a copy simplified to " +
+                         std::to_string(simplified.mesh.number_of_faces()) + " faces");
+  timer.lap("pieces carried over");
+  internal::count_seam_edges(mesh, result);
   return result;
 }
 

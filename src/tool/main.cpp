@@ -29,6 +29,7 @@
 #include <algorithm>
 #include <map>
 #include <new>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -58,6 +59,7 @@ struct Command_line {
   bool quiet = false;
   bool timings = false;
   double memory_limit = 0;  // MB; 0: what the machine has available
+  std::size_t target_faces = 0;  // 0: segment the mesh as it is
   plushseg::Structural_seam_options structural;
   std::string composition = "product";
   plushseg::Developable_patch_options developable;
@@ -181,6 +183,10 @@ void add_options(CLI::App& app, Command_line& cl) {
                  "Megabytes the run may use (default: what is available); larger inputs are "
                  "refused up front")
       ->check(non_negative);
+  app.add_option("--target-faces", cl.target_faces,
+                 "Find the pieces on a copy simplified to about this many faces (edge collapse), "
+                 "then cut the original along them; for large scans (0: off)")
+      ->capture_default_str();
   app.add_flag("-q,--quiet", cl.quiet, "No progress display");
   app.set_version_flag("--version", std::string("plushseg ") + PLUSHSEG_VERSION_STRING);
 }
@@ -268,19 +274,37 @@ int run(Command_line& cl) {
   const double load_seconds = std::chrono::duration<double>(clock::now() - start).count();
   check_memory(cl, prepared.mesh.number_of_faces());
 
+  // Large inputs are segmented on a simplified copy and their pieces carried back.
+  std::optional<plushseg::Prepared_mesh> simplified;
+  double simplify_seconds = 0;
+  if (cl.target_faces > 0 && prepared.mesh.number_of_faces() > cl.target_faces) {
+    plushseg::internal::report_progress(progress, "simplification", 0.0);
+    plushseg::Simplification_options simplification;
+    simplification.target_faces = cl.target_faces;
+    const auto simplification_start = clock::now();
+    simplified = plushseg::simplify_mesh(prepared, simplification);
+    simplify_seconds = std::chrono::duration<double>(clock::now() - simplification_start).count();
+  }
+  plushseg::Prepared_mesh& segmented = simplified ? *simplified : prepared;
+  plushseg::Structural_seam_options segmented_options = cl.structural;
+  if (simplified) segmented_options.seam_chains.clear();  // on the original only: its numbering
+
   plushseg::Structural_seams seams;
   try {
-    seams = plushseg::generate_structural_seams(prepared, cl.structural, progress);
+    seams = plushseg::generate_structural_seams(segmented, segmented_options, progress);
   } catch (const plushseg::Input_error& e) {
     // Seam chains and skeletons are inputs too; name the file they came from.
     const std::string source = !cl.seams_file.empty() ? cl.seams_file : cl.input;
     throw plushseg::Input_error(source + ": " + e.what());
   }
-  plushseg::Surface_mesh& mesh = prepared.mesh;
-  auto seam_map = mesh.property_map<plushseg::Edge_index, bool>("e:seam").first;
-  std::vector<bool> initial_seams(mesh.number_of_edges(), false);  // S, for stages.png
-  for (plushseg::Edge_index e : mesh.edges()) initial_seams[e] = seam_map[e];
-  auto patch = mesh.add_property_map<plushseg::Face_index, std::size_t>("f:patch", 0).first;
+  // S, for stages.png (with a simplified copy: the pieces carried over to the original).
+  std::vector<bool> initial_seams;
+  const auto keep_initial_seams = [&initial_seams](const plushseg::Surface_mesh& m) {
+    const auto s = m.property_map<plushseg::Edge_index, bool>("e:seam").first;
+    initial_seams.assign(m.number_of_edges(), false);
+    for (plushseg::Edge_index e : m.edges()) initial_seams[e] = s[e];
+  };
+  if (!simplified) keep_initial_seams(prepared.mesh);
   std::size_t patches = 0;
   std::size_t report_pieces_before_removal = 0, removed_pieces = 0;
   plushseg::Local_seam_result developable;
@@ -294,27 +318,70 @@ int run(Command_line& cl) {
     cl.developable.tester = cl.tester == "arap" ? plushseg::Tester_kind::arap : plushseg::Tester_kind::lpfb;
     cl.developable.local.test.measure = cl.measure == "expansion" ? plushseg::Area_measure::expansion
                                                                   : plushseg::Area_measure::absolute;
-    developable = plushseg::generate_developable_patches(prepared, seams, cl.developable, progress);
+    developable = plushseg::generate_developable_patches(segmented, seams, cl.developable, progress);
     if (removal) {
       cl.removal.strategy = cl.strategy == "greedy" ? plushseg::Strategy_kind::greedy
                                                     : plushseg::Strategy_kind::smallest;
       cl.removal.removal.threads = cl.structural.threads;
       report_pieces_before_removal = developable.patches.size();
       // Takes the pieces; the counts stay in `developable` for the report.
-      removed = plushseg::remove_unneeded_seams(prepared, seams, std::move(developable),
+      removed = plushseg::remove_unneeded_seams(segmented, seams, std::move(developable),
                                                 cl.developable, cl.removal, progress);
       pieces = std::move(removed.pieces);
       removed_pieces = pieces.size();
-      straightened = plushseg::straighten_piece_seams(prepared, seams, pieces, cl.developable);
     } else {
       pieces = std::move(developable.patches);
     }
+  } else {
+    auto seam_map = segmented.mesh.property_map<plushseg::Edge_index, bool>("e:seam").first;
+    auto patch = segmented.mesh.add_property_map<plushseg::Face_index, std::size_t>("f:patch", 0).first;
+    patches = plushseg::label_patches(segmented.mesh, seam_map, patch);
+  }
+  Json simplification_report;
+  std::vector<plushseg::Stage_timing> simplification_timings;
+  if (simplified) {
+    plushseg::Structural_seams carried = plushseg::transfer_seams(prepared, *simplified, seams, cl.structural);
+    simplification_report = {{"target_faces", cl.target_faces},
+                              {"faces", simplified->mesh.number_of_faces()},
+                              {"pieces_found", local ? pieces.size() : patches},
+                              {"extrema", seams.extrema.size()},
+                              {"bones", seams.skeleton.bones.size()}};
+    for (const plushseg::Stage_timing& t : seams.timings)
+      simplification_timings.push_back({"simplified copy: " + t.stage, t.seconds});
+    seams = std::move(carried);
+    keep_initial_seams(prepared.mesh);
+    simplified.reset();  // the original is the one cut from here on
+    pieces.clear();
+    if (local) {
+      // The original's finer surface may fail where the copy passed: test and split again.
+      developable = plushseg::generate_developable_patches(prepared, seams, cl.developable, progress);
+      simplification_report["pieces_on_original"] = developable.patches.size();
+      if (removal) {
+        // …and merge again what the splits made needlessly small.
+        plushseg::Seam_removal_result merged = plushseg::remove_unneeded_seams(
+            prepared, seams, std::move(developable), cl.developable, cl.removal, progress);
+        pieces = std::move(merged.pieces);
+        removed.removed_segments += merged.removed_segments;
+        removed_pieces = pieces.size();
+      } else {
+        pieces = std::move(developable.patches);
+      }
+    } else {
+      auto seam_map = prepared.mesh.property_map<plushseg::Edge_index, bool>("e:seam").first;
+      auto patch_map = prepared.mesh.add_property_map<plushseg::Face_index, std::size_t>("f:patch", 0).first;
+      patches = plushseg::label_patches(prepared.mesh, seam_map, patch_map);
+    }
+    if (!local) simplification_report["pieces_on_original"] = patches;
+  }
+  plushseg::Surface_mesh& mesh = prepared.mesh;
+  auto seam_map = mesh.property_map<plushseg::Edge_index, bool>("e:seam").first;
+  auto patch = mesh.add_property_map<plushseg::Face_index, std::size_t>("f:patch", 0).first;
+  if (local) {
+    if (removal) straightened = plushseg::straighten_piece_seams(prepared, seams, pieces, cl.developable);
     plushseg::Final_flattening_options final_options;
     if (!removal) final_options.small_piece_faces = 0;  // local seams' pieces as they are, sewable
     finalized = plushseg::finalize_flattening(prepared, seams, pieces, cl.developable, final_options);
     patches = pieces.size();
-  } else {
-    patches = plushseg::label_patches(mesh, seam_map, patch);
   }
   const auto write_start = clock::now();
   {
@@ -400,6 +467,7 @@ int run(Command_line& cl) {
                      {"faces", prepared.report.input_faces}};
   report["preparation"] = plushseg::tool::preparation_json(prepared.report);
   report["stop_after"] = cl.stop_after;
+  if (!simplification_report.is_null()) report["simplification"] = simplification_report;
   report["parameters"] = plushseg::tool::structural_parameters_json(cl.structural);
   report["structural_seams"] = plushseg::tool::structural_seams_json(seams, mesh, prepared.normalization);
   report["patches"] = patches;
@@ -417,6 +485,10 @@ int run(Command_line& cl) {
     if (!sheet_note.empty()) report["sheet"]["note"] = sheet_note;
   }
   std::vector<plushseg::Stage_timing> timings{{"load and prepare", load_seconds}};
+  if (!simplification_timings.empty()) {
+    timings.push_back({"simplification", simplify_seconds});
+    timings.insert(timings.end(), simplification_timings.begin(), simplification_timings.end());
+  }
   timings.insert(timings.end(), seams.timings.begin(), seams.timings.end());
   timings.push_back({"write outputs", write_seconds});
   if (cl.timings) report["seconds"] = plushseg::tool::timings_json(timings);

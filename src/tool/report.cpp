@@ -69,11 +69,12 @@ Json structural_seams_json(const Structural_seams& s, const Surface_mesh& mesh,
   j["hard_seam_edges"] = s.hard_seam_edges;
   j["notes"] = s.notes;
   Json extrema = Json::array();
-  for (Vertex_index v : s.extrema)
-    extrema.push_back({{"vertex", input_index[v]},
-                       {"point", point(input_point[v])},
-                       {"conformal_factor",
-                        mesh.property_map<Vertex_index, double>("v:conformal_factor").first[v]}});
+  // No φ on a mesh whose extrema were carried over from a simplified copy.
+  const auto [phi, has_phi] = mesh.property_map<Vertex_index, double>("v:conformal_factor");
+  for (Vertex_index v : s.extrema) {
+    Json& x = extrema.emplace_back(Json{{"vertex", input_index[v]}, {"point", point(input_point[v])}});
+    if (has_phi) x["conformal_factor"] = phi[v];
+  }
   j["extrema_vertices"] = extrema;
   Json bones = Json::array();
   for (const Bone& b : s.skeleton.bones)

@@ -19,17 +19,32 @@ namespace plushseg {
 
 namespace internal {
 
+// What cheapest_path() keeps between calls, so that many short searches on a large mesh do not
+// each clear arrays of its size: only the vertices a search reached are reset after it.
+struct Path_workspace {
+  std::vector<double> distance;
+  std::vector<Halfedge_index> reached_by;
+  std::vector<std::size_t> reached;
+};
+
 // The cheapest path from s to t by `cost` over edges with edge_allowed(e), passing only
 // through vertices with vertex_allowed(v) (s and t need not be); empty if there is none.
 template <class EdgeAllowed, class VertexAllowed, class EdgeCost>
 std::vector<Halfedge_index> cheapest_path(const Surface_mesh& mesh, Vertex_index s, Vertex_index t,
                                           const EdgeAllowed& edge_allowed, const VertexAllowed& vertex_allowed,
-                                          const EdgeCost& cost) {
-  std::vector<double> distance(mesh.number_of_vertices(), std::numeric_limits<double>::infinity());
-  std::vector<Halfedge_index> reached_by(mesh.number_of_vertices());
+                                          const EdgeCost& cost, Path_workspace& work) {
+  constexpr double unreached = std::numeric_limits<double>::infinity();
+  if (work.distance.size() != mesh.number_of_vertices()) {
+    work.distance.assign(mesh.number_of_vertices(), unreached);
+    work.reached_by.assign(mesh.number_of_vertices(), Halfedge_index());
+    work.reached.clear();
+  }
+  auto& distance = work.distance;
+  auto& reached_by = work.reached_by;
   using Entry = std::pair<double, std::size_t>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
   distance[s] = 0;
+  work.reached.push_back(s);
   queue.push({0.0, static_cast<std::size_t>(s)});
   while (!queue.empty()) {
     const auto [d, vi] = queue.top();
@@ -44,6 +59,7 @@ std::vector<Halfedge_index> cheapest_path(const Surface_mesh& mesh, Vertex_index
       if (!edge_allowed(e) || (w != t && !vertex_allowed(w))) continue;
       const double nd = d + cost(e);
       if (nd < distance[w]) {
+        if (distance[w] == unreached) work.reached.push_back(w);
         distance[w] = nd;
         reached_by[w] = h;
         queue.push({nd, static_cast<std::size_t>(w)});
@@ -51,10 +67,20 @@ std::vector<Halfedge_index> cheapest_path(const Surface_mesh& mesh, Vertex_index
     }
   }
   std::vector<Halfedge_index> path;
-  if (!std::isfinite(distance[t])) return path;
-  for (Vertex_index v = t; v != s; v = mesh.source(reached_by[v])) path.push_back(reached_by[v]);
+  if (std::isfinite(distance[t]))
+    for (Vertex_index v = t; v != s; v = mesh.source(reached_by[v])) path.push_back(reached_by[v]);
   std::reverse(path.begin(), path.end());
+  for (std::size_t v : work.reached) distance[v] = unreached;
+  work.reached.clear();
   return path;
+}
+
+template <class EdgeAllowed, class VertexAllowed, class EdgeCost>
+std::vector<Halfedge_index> cheapest_path(const Surface_mesh& mesh, Vertex_index s, Vertex_index t,
+                                          const EdgeAllowed& edge_allowed, const VertexAllowed& vertex_allowed,
+                                          const EdgeCost& cost) {
+  Path_workspace work;
+  return cheapest_path(mesh, s, t, edge_allowed, vertex_allowed, cost, work);
 }
 
 // Per face index: whether the face lies within `rings` vertex rings of `vertices`.
