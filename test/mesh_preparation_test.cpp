@@ -334,6 +334,10 @@ TEST(MeshPreparation, RejectsWhatCannotBeUsedWithOneClearLine) {
        "nothing is left"},
       {"binary.stl", std::string(30, '\0'), "not a"},
       {"garbage.ply", "ply\nformat ascii 1.0\nelement vertex 3\nend_header\n1 2\n", "no faces"},
+      // Found by fuzzing: CGAL 5.5's OFF scanner has undefined behaviour on these.
+      {"negative_count.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n-3 0 1 2\n", "has a vertex count of -3"},
+      {"short_colours.off", "COFF\n4 55 0\n0 0 0 1 1 1 1\n1 0 0 1 1 1 1\n0 1 0 1 1 1 1\n0 0 1 1 1 1 1\n3 0 1 2\n",
+       "truncated: the header promises 4 vertices and 55 faces"},
   };
   for (const Case& c : cases) {
     const std::string path = dir.write(c.name, c.contents);

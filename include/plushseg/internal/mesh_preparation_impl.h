@@ -8,6 +8,7 @@
 #include <plushseg/mesh_preparation.h>
 
 #include <CGAL/IO/OBJ.h>
+#include <CGAL/exceptions.h>
 #include <CGAL/IO/OFF.h>
 #include <CGAL/IO/PLY.h>
 #include <CGAL/IO/STL.h>
@@ -82,12 +83,82 @@ bool copy_ply_face_labels(const Surface_mesh& mesh, const std::string& name,
   return true;
 }
 
+// CGAL 5.5's Surface_mesh PLY reader reads an uninitialised flag when the face element has no
+// vertex index list (found by fuzzing): it is only called on headers with exactly one vertex
+// and one face element, the latter with a `vertex_indices` (or `vertex_index`) list.
+inline bool ply_header_has_face_list(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  int vertex_elements = 0, face_elements = 0;
+  bool in_face = false, face_list = false;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream words(line);
+    std::string word;
+    words >> word;
+    if (word == "end_header") return vertex_elements == 1 && face_elements == 1 && face_list;
+    if (word == "element") {
+      std::string name;
+      words >> name;
+      in_face = name == "face";
+      vertex_elements += name == "vertex";
+      face_elements += in_face;
+    } else if (word == "property" && in_face) {
+      std::string type, count_type, index_type, name;
+      words >> type;
+      if (type == "list" && (words >> count_type >> index_type >> name) &&
+          (name == "vertex_indices" || name == "vertex_index"))
+        face_list = true;
+    }
+  }
+  return false;
+}
+
+// CGAL 5.5's OFF scanner converts a face's vertex count to std::size_t without checking its
+// sign (undefined behaviour, found by fuzzing): an ASCII OFF file whose face lines do not all
+// start with a non-negative integer is refused first.
+inline std::string off_face_count_problem(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::vector<std::string> lines;  // non-empty, without comments
+  for (std::string line; std::getline(in, line);) {
+    if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
+    if (line.find_first_not_of(" \t\r") != std::string::npos) lines.push_back(line);
+  }
+  if (lines.empty()) return "";
+  std::istringstream head(lines[0]);
+  std::string keyword;
+  head >> keyword;
+  if (keyword.find("OFF") == std::string::npos) return "";  // the reader says what is wrong
+  if (lines[0].find("BINARY") != std::string::npos) return "";
+  std::size_t at = 1;
+  long long vertices = -1, faces = -1;
+  if (!(head >> vertices >> faces)) {
+    if (at >= lines.size()) return "";
+    std::istringstream counts(lines[at++]);
+    if (!(counts >> vertices >> faces)) return "";
+  }
+  if (vertices < 0 || faces < 0) return "negative vertex or face count in the header";
+  // Like CGAL's scanner, one vertex and one face per line; what follows the faces is ignored.
+  // Fewer lines than the header promises: truncated (CGAL's colour scanner reads past the end).
+  if (lines.size() < at + static_cast<std::size_t>(vertices) + static_cast<std::size_t>(faces))
+    return "truncated: the header promises " + std::to_string(vertices) + " vertices and " +
+           std::to_string(faces) + " faces, the file has " + std::to_string(lines.size() - at) + " lines of them";
+  at += static_cast<std::size_t>(vertices);
+  for (long long f = 0; f < faces; ++f, ++at) {
+    std::istringstream words(lines[at]);
+    double count = 0;
+    if ((words >> count) && !(count >= 0 && count < 1e9))
+      return "face " + std::to_string(f) + " has a vertex count of " + std::to_string(count);
+  }
+  return "";
+}
+
 // A PLY file is read into a Surface_mesh first, because that reader keeps every extra face
 // property; a file that is not a manifold mesh falls back to the polygon-soup reader (without
 // labels).
 inline bool read_ply_with_labels(const std::string& path, const Read_options& options,
                                  Polygon_soup& soup) {
-  if (options.labels == Face_label_source::none) return false;
+  if (options.labels == Face_label_source::none || !ply_header_has_face_list(path)) return false;
   Surface_mesh mesh;
   {
     std::ifstream in(path, std::ios::binary);
@@ -215,6 +286,8 @@ PLUSHSEG_DECL Polygon_soup read_polygon_soup_file(const std::string& path,
   bool ok = false;
   try {
     if (ext == "off") {
+      if (const std::string problem = internal::off_face_count_problem(path); !problem.empty())
+        throw Input_error(path + ": " + problem);
       std::ifstream in(path, std::ios::binary);
       ok = CGAL::IO::read_OFF(in, soup.points, soup.polygons);
     } else if (ext == "obj") {
@@ -537,7 +610,12 @@ PLUSHSEG_DECL Prepared_mesh prepare_mesh(const Polygon_soup& soup,
     };
     std::vector<std::array<Vertex_index, 3>> before;
     for (Face_index f : mesh.faces()) before.push_back(cycle(f));
-    PMP::orient_to_bound_a_volume(mesh);
+    try {
+      PMP::orient_to_bound_a_volume(mesh);
+    } catch (const CGAL::Failure_exception&) {
+      // CGAL's checks (debug builds) refuse a component that bounds no volume (all its
+      // extreme faces in a plane, found by fuzzing); such a component keeps its orientation.
+    }
     std::size_t k = 0;
     for (Face_index f : mesh.faces())
       if (cycle(f) != before[k++]) ++report.faces_reoriented;
