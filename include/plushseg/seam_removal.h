@@ -229,9 +229,17 @@ class Removal_state {
         out.push_back(std::move(current));
         current = Removal_segment();
       };
+      const auto sides = [&](Halfedge_index g) {
+        const Halfedge_index o = mesh_.opposite(g);
+        return std::pair(mesh_.is_border(g) ? -1 : face_piece_[mesh_.face(g)],
+                         mesh_.is_border(o) ? -1 : face_piece_[mesh_.face(o)]);
+      };
       for (Halfedge_index h : s.halfedges) {
         const bool hard = hard_[mesh_.edge(h)];
-        if (!current.halfedges.empty() && hard != current.hard) flush();
+        // Also where the pieces on either side change: a segment can pass a border vertex, or
+        // a vertex where pieces touch only at a corner, without meeting another seam.
+        if (!current.halfedges.empty() && (hard != current.hard || sides(h) != sides(current.halfedges.front())))
+          flush();
         current.hard = hard;
         current.halfedges.push_back(h);
         current.edges.push_back(mesh_.edge(h));
