@@ -21,6 +21,9 @@ option(PLUSHSEG_BUILD_TOOL "Build the plushseg command-line tool" ON)
 option(PLUSHSEG_BUILD_TESTS "Build the tests" ON)
 option(PLUSHSEG_BUILD_EXAMPLES "Build the examples" ON)
 option(PLUSHSEG_BUILD_BENCHMARKS "Build the benchmarks" ON)
+# The package test builds a consumer project of its own with the default compiler and flags:
+# nothing a sanitizer build would check, so the debug preset leaves it out.
+option(PLUSHSEG_TEST_PACKAGE "Test that the installed package works for a project of its own" ON)
 option(PLUSHSEG_USE_TBB "Run independent work in parallel with TBB when it is found" ON)
 option(PLUSHSEG_BUILD_FUZZERS "Build the libFuzzer targets (Clang only; the debug preset)" OFF)
 set(PLUSHSEG_FUZZ_SECONDS 60 CACHE STRING "How long CTest runs each fuzz target")
@@ -66,8 +69,6 @@ if(PLUSHSEG_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "PLUSHSEG_BUILD_FUZZERS needs Clang (libFuzzer); this is ${CMAKE_CXX_COMPILER_ID}")
   endif()
-  # Coverage feedback from every project target, not only the fuzz targets' own files.
-  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 # The costly CGAL instantiations, compiled once for the project's own targets.

@@ -10,6 +10,7 @@ packages=(
   libcgal-dev libeigen3-dev libboost-dev libboost-graph-dev libgmp-dev libmpfr-dev libtbb-dev
   libcli11-dev nlohmann-json3-dev libcairo2-dev libpolyclipping-dev fonts-dejavu-core
   libgtest-dev libgmock-dev libbenchmark-dev libxml2-dev
+  clang libclang-rt-14-dev
 )
 if [[ "${PLUSHSEG_EXTRA_PACKAGES:-}" != "" ]]; then
   read -r -a extra <<< "$PLUSHSEG_EXTRA_PACKAGES"

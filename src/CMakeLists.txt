@@ -9,6 +9,12 @@ add_library(plushseg_instances STATIC
   instances/simplification.cpp)
 target_link_libraries(plushseg_instances PUBLIC plushseg::plushseg)
 target_compile_definitions(plushseg_instances PUBLIC PLUSHSEG_SEPARATE_COMPILATION)
+if(PLUSHSEG_BUILD_FUZZERS)
+  # Coverage feedback for the fuzzers from the stages compiled here (the readers and the
+  # repair); the header-only stages are instrumented in the fuzz targets themselves. Not
+  # everywhere: the instrumentation would slow every test of the sanitizer build.
+  target_compile_options(plushseg_instances PRIVATE -fsanitize=fuzzer-no-link)
+endif()
 
 # File writers shared by the tool, the examples and the tests.
 add_library(plushseg_io STATIC
@@ -23,6 +29,9 @@ add_library(plushseg_io STATIC
 target_include_directories(plushseg_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/io)
 target_link_libraries(plushseg_io PUBLIC plushseg_instances nlohmann_json::nlohmann_json
                       PRIVATE PkgConfig::CAIRO PkgConfig::POLYCLIPPING)
+if(PLUSHSEG_BUILD_FUZZERS)
+  target_compile_options(plushseg_io PRIVATE -fsanitize=fuzzer-no-link)  # the sheet, for pipeline_fuzzer
+endif()
 
 if(PLUSHSEG_BUILD_TOOL)
   add_executable(plushseg_tool tool/main.cpp tool/report.cpp tool/progress_bar.cpp

@@ -27,12 +27,14 @@ target_compile_definitions(plushseg_tests PRIVATE
 add_dependencies(plushseg_tests plushseg_tool)
 gtest_discover_tests(plushseg_tests DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
 
-# The installed package works for a project of its own (header-only use).
-add_test(NAME package.consumer
-         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
-                 -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
-                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
-                 -DMESH=${PROJECT_SOURCE_DIR}/data/triceratops.off
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
-set_tests_properties(package.consumer PROPERTIES PASS_REGULAR_EXPRESSION "consumer: [1-9][0-9]* extrema"
-                     TIMEOUT 900)
+if(PLUSHSEG_TEST_PACKAGE)
+  # The installed package works for a project of its own (header-only use).
+  add_test(NAME package.consumer
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                   -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
+                   -DMESH=${PROJECT_SOURCE_DIR}/data/triceratops.off
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+  set_tests_properties(package.consumer PROPERTIES PASS_REGULAR_EXPRESSION "consumer: [1-9][0-9]* extrema"
+                       TIMEOUT 900)
+endif()

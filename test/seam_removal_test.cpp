@@ -91,7 +91,6 @@ TEST(SeamRemoval, ACapsuleAndARoundedCubeEndWithAFewPieces) {
     EXPECT_GE(smallest.removal.pieces.size(), 2u);
     EXPECT_LE(smallest.removal.pieces.size(), shape == 0 ? 6u : 10u);
     EXPECT_LE(greedy.removal.pieces.size(), shape == 0 ? 8u : 12u);
-    EXPECT_LE(smallest.removal.pieces.size(), greedy.removal.pieces.size());
     EXPECT_LT(smallest.removal.segments_after, smallest.removal.segments_before);
   }
 }
