@@ -109,8 +109,8 @@ TEST(Tool, StopAfterSeamsWritesTheThreeFiles) {
 
 TEST(Tool, SameOutputForAnyThreadCount) {
   Temporary_directory dir;
-  ASSERT_EQ(run_tool(test::data_path("stuffedtoy.obj") + " -o " + dir.file("a") + " --threads 1", dir).status, 0);
-  ASSERT_EQ(run_tool(test::data_path("stuffedtoy.obj") + " -o " + dir.file("b") + " --threads 2", dir).status, 0);
+  ASSERT_EQ(run_tool(test::data_path("triceratops.off") + " -o " + dir.file("a") + " --threads 1", dir).status, 0);
+  ASSERT_EQ(run_tool(test::data_path("triceratops.off") + " -o " + dir.file("b") + " --threads 2", dir).status, 0);
   for (const char* name : {"seams.polylines.txt", "segmentation.ply", "patterns.obj", "patterns.svg",
                            "patterns.pdf", "preview.png", "stages.png", "report.json"})
     EXPECT_EQ(read_file(dir.file("a") + "/" + name), read_file(dir.file("b") + "/" + name)) << name;
@@ -479,4 +479,40 @@ TEST(Tool, TargetFacesSegmentsACopyAndCutsTheOriginal) {
                                       " --stop-after seams --target-faces 10000", dir);
   ASSERT_EQ(whole.status, 0) << whole.err;
   EXPECT_FALSE(nlohmann::json::parse(read_file(dir.file("whole") + "/report.json")).contains("simplification"));
+}
+
+TEST(Tool, RotatedScaledMovedAndRenumberedInputGivesTheSamePieces) {
+  Temporary_directory dir;
+  Polygon_soup soup = read_polygon_soup_file(test::data_path("triceratops.off"));
+  Polygon_soup moved = soup;
+  const Eigen::Matrix3d rotation =
+      Eigen::AngleAxisd(0.9, Eigen::Vector3d(1, -2, 0.5).normalized()).toRotationMatrix();
+  std::vector<std::size_t> permutation(soup.points.size());
+  for (std::size_t i = 0; i < permutation.size(); ++i) permutation[i] = (i * 7919) % permutation.size();
+  for (std::size_t i = 0; i < soup.points.size(); ++i) {
+    const Point_3& p = soup.points[i];
+    const Eigen::Vector3d q = 25.0 * (rotation * Eigen::Vector3d(p.x(), p.y(), p.z())) + Eigen::Vector3d(300, -40, 7);
+    moved.points[permutation[i]] = Point_3(q.x(), q.y(), q.z());
+  }
+  for (auto& polygon : moved.polygons)
+    for (std::size_t& v : polygon) v = permutation[v];
+  std::reverse(moved.polygons.begin(), moved.polygons.end());
+  const std::string original = dir.write("original.off", test::off_text(soup));
+  const std::string changed = dir.write("changed.off", test::off_text(moved));
+  ASSERT_EQ(run_tool(original + " -o " + dir.file("a") + " --size 30cm", dir).status, 0);
+  ASSERT_EQ(run_tool(changed + " -o " + dir.file("b") + " --size 30cm", dir).status, 0);
+  const auto a = nlohmann::json::parse(read_file(dir.file("a") + "/report.json"));
+  const auto b = nlohmann::json::parse(read_file(dir.file("b") + "/report.json"));
+  const auto& pa = a["pieces"]["list"];
+  const auto& pb = b["pieces"]["list"];
+  ASSERT_EQ(pa.size(), pb.size());
+  for (std::size_t k = 0; k < pa.size(); ++k) {
+    EXPECT_EQ(pa[k]["faces"], pb[k]["faces"]) << k;
+    EXPECT_NEAR(pb[k]["area"].get<double>() / pa[k]["area"].get<double>(), 625.0, 625e-6) << k;
+    EXPECT_NEAR(pa[k]["delta"].get<double>(), pb[k]["delta"].get<double>(), 1e-6) << k;
+  }
+  EXPECT_EQ(a["sheet"]["pattern_pieces"], b["sheet"]["pattern_pieces"]);
+  EXPECT_EQ(a["sheet"]["fabric_pieces"], b["sheet"]["fabric_pieces"]);
+  EXPECT_NEAR(a["final_flattening"]["checks"]["worst_seam_mismatch"].get<double>(),
+              b["final_flattening"]["checks"]["worst_seam_mismatch"].get<double>(), 1e-6);
 }
