@@ -325,7 +325,7 @@ TEST(MeshPreparation, RejectsWhatCannotBeUsedWithOneClearLine) {
       {"truncated.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nv 0 0", "not a valid obj file"},
       {"short_face.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2", "nothing is left"},
       {"mesh.xyz", tetra, "unsupported file type '.xyz'"},
-      {"nan.off", "OFF\n3 1 0\n0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n", "is not a finite coordinate"},
+      {"nan.off", "OFF\n3 1 0\n0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n", "not a finite"},
       {"inf.obj", "v 0 0 0\nv inf 0 0\nv 0 1 0\nf 1 2 3\n", "is not a finite coordinate"},
       {"range.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n", "refers to vertex 7"},
       {"range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", "refers to vertex 3"},
@@ -335,9 +335,12 @@ TEST(MeshPreparation, RejectsWhatCannotBeUsedWithOneClearLine) {
       {"binary.stl", std::string(30, '\0'), "not a"},
       {"garbage.ply", "ply\nformat ascii 1.0\nelement vertex 3\nend_header\n1 2\n", "no faces"},
       // Found by fuzzing: CGAL 5.5's OFF scanner has undefined behaviour on these.
-      {"negative_count.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n-3 0 1 2\n", "has a vertex count of -3"},
+      {"negative_count.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n-3 0 1 2\n",
+       "face 0 does not start with a vertex count from 0 to 3"},
+      {"negative_index.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n", "face 0 has a corner that is not"},
+      {"huge_counts.off", "OFF\n2000000000 1 0\n0 0 0\n", "do not fit a file of"},
       {"short_colours.off", "COFF\n4 55 0\n0 0 0 1 1 1 1\n1 0 0 1 1 1 1\n0 1 0 1 1 1 1\n0 0 1 1 1 1 1\n3 0 1 2\n",
-       "truncated: the header promises 4 vertices and 55 faces"},
+       "truncated: the file ends at face 1"},
   };
   for (const Case& c : cases) {
     const std::string path = dir.write(c.name, c.contents);

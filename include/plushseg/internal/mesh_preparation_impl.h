@@ -29,6 +29,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -83,74 +84,135 @@ bool copy_ply_face_labels(const Surface_mesh& mesh, const std::string& name,
   return true;
 }
 
-// CGAL 5.5's Surface_mesh PLY reader reads an uninitialised flag when the face element has no
-// vertex index list (found by fuzzing): it is only called on headers with exactly one vertex
-// and one face element, the latter with a `vertex_indices` (or `vertex_index`) list.
-inline bool ply_header_has_face_list(const std::string& path) {
+// `text` with control characters shown as '?', for a one-line message.
+inline std::string printable(std::string text) {
+  for (char& c : text)
+    if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) == 127) c = '?';
+  return text;
+}
+
+// What CGAL 5.5's PLY readers cannot be trusted with (found by fuzzing): a property before
+// any element (PLY_reader::init takes back() of an empty vector). Returns the problem, or "".
+// `has_face_list` says whether the header has exactly one vertex and one face element, the
+// latter with a `vertex_indices` (or `vertex_index`) list: the Surface_mesh reader (used for
+// labels) reads an uninitialised flag otherwise.
+inline std::string ply_header_problem(const std::string& path, bool& has_face_list) {
   std::ifstream in(path, std::ios::binary);
   std::string line;
-  int vertex_elements = 0, face_elements = 0;
+  int elements = 0, vertex_elements = 0, face_elements = 0;
   bool in_face = false, face_list = false;
+  has_face_list = false;
   while (std::getline(in, line)) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     std::istringstream words(line);
     std::string word;
     words >> word;
-    if (word == "end_header") return vertex_elements == 1 && face_elements == 1 && face_list;
+    if (word == "end_header") {
+      has_face_list = vertex_elements == 1 && face_elements == 1 && face_list;
+      return "";
+    }
     if (word == "element") {
-      std::string name;
-      words >> name;
+      std::string name, count;
+      words >> name >> count;
+      // CGAL loops over the count even when the data has run out: only what the file can hold.
+      std::error_code ec;
+      const auto bytes = std::filesystem::file_size(path, ec);
+      if (count.empty() || count.find_first_not_of("0123456789") != std::string::npos || count.size() > 18 ||
+          std::stoull(count) > bytes)
+        return "element '" + printable(name) + "' has a count '" + printable(count) +
+               "' that is not a number of elements this file can hold";
+      ++elements;
       in_face = name == "face";
       vertex_elements += name == "vertex";
       face_elements += in_face;
-    } else if (word == "property" && in_face) {
+    } else if (word == "property") {
+      if (elements == 0) return "a PLY property before any element";
       std::string type, count_type, index_type, name;
       words >> type;
-      if (type == "list" && (words >> count_type >> index_type >> name) &&
-          (name == "vertex_indices" || name == "vertex_index"))
+      static const std::set<std::string> count_types = {"char",  "uchar", "short", "ushort", "int",   "uint",
+                                                        "int8",  "uint8", "int16", "uint16", "int32", "uint32"};
+      static const std::set<std::string> index_types = {"int", "uint", "int32", "uint32"};
+      if (in_face && type == "list" && (words >> count_type >> index_type >> name) &&
+          (name == "vertex_indices" || name == "vertex_index") && count_types.count(count_type) &&
+          index_types.count(index_type))
         face_list = true;
     }
   }
-  return false;
+  return "";  // no end_header: the reader says so
 }
 
-// CGAL 5.5's OFF scanner converts a face's vertex count to std::size_t without checking its
-// sign (undefined behaviour, found by fuzzing): an ASCII OFF file whose face lines do not all
-// start with a non-negative integer is refused first.
-inline std::string off_face_count_problem(const std::string& path) {
+
+// ASCII OFF, read here rather than by CGAL 5.5's File_scanner_OFF, which on malformed input
+// converts negative or huge numbers to std::size_t and reads past its buffers (found by
+// fuzzing: undefined behaviour and heap overflows). Geomview's layout: a keyword
+// ([ST][C][N][4]OFF), the counts (on the keyword's line or the next), one vertex per line
+// (x y z, then normals, colours or texture coordinates, ignored), one face per line (n, n
+// indices, then an optional colour, ignored); `#` starts a comment. Returns false with
+// `problem` set when the file is not such a file; "" for BINARY files (CGAL reads those).
+inline bool read_ascii_off(const std::string& path, Polygon_soup& soup, std::string& problem) {
   std::ifstream in(path, std::ios::binary);
-  std::vector<std::string> lines;  // non-empty, without comments
-  for (std::string line; std::getline(in, line);) {
-    if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
-    if (line.find_first_not_of(" \t\r") != std::string::npos) lines.push_back(line);
-  }
-  if (lines.empty()) return "";
-  std::istringstream head(lines[0]);
+  std::string line;
+  auto next_line = [&](std::istringstream& words) {
+    while (std::getline(in, line)) {
+      if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
+      if (line.find_first_not_of(" \t\r\f\v") == std::string::npos) continue;
+      words.clear();
+      words.str(line);
+      return true;
+    }
+    return false;
+  };
+  std::istringstream words;
+  if (!next_line(words)) return problem = "the file holds no OFF header", false;
   std::string keyword;
-  head >> keyword;
-  if (keyword.find("OFF") == std::string::npos) return "";  // the reader says what is wrong
-  if (lines[0].find("BINARY") != std::string::npos) return "";
-  std::size_t at = 1;
+  words >> keyword;
+  static const std::set<std::string> keywords = {"OFF",  "COFF",   "NOFF",   "CNOFF",   "STOFF",
+                                                 "STCOFF", "STNOFF", "STCNOFF", "4OFF", "C4OFF"};
+  if (!keywords.count(keyword)) return problem = "the header starts with '" + printable(keyword) + "', not an OFF keyword", false;
   long long vertices = -1, faces = -1;
-  if (!(head >> vertices >> faces)) {
-    if (at >= lines.size()) return "";
-    std::istringstream counts(lines[at++]);
-    if (!(counts >> vertices >> faces)) return "";
+  std::string rest;
+  if (!(words >> vertices >> faces)) {
+    words.clear();
+    if (words >> rest && rest == "BINARY") return problem = "", false;
+    if (!next_line(words) || !(words >> vertices >> faces))
+      return problem = "the header has no vertex and face counts", false;
   }
-  if (vertices < 0 || faces < 0) return "negative vertex or face count in the header";
-  // Like CGAL's scanner, one vertex and one face per line; what follows the faces is ignored.
-  // Fewer lines than the header promises: truncated (CGAL's colour scanner reads past the end).
-  if (lines.size() < at + static_cast<std::size_t>(vertices) + static_cast<std::size_t>(faces))
-    return "truncated: the header promises " + std::to_string(vertices) + " vertices and " +
-           std::to_string(faces) + " faces, the file has " + std::to_string(lines.size() - at) + " lines of them";
-  at += static_cast<std::size_t>(vertices);
-  for (long long f = 0; f < faces; ++f, ++at) {
-    std::istringstream words(lines[at]);
-    double count = 0;
-    if ((words >> count) && !(count >= 0 && count < 1e9))
-      return "face " + std::to_string(f) + " has a vertex count of " + std::to_string(count);
+  // Every vertex and face takes a few bytes: counts beyond the file's size are not believed.
+  std::error_code ec;
+  const auto bytes = static_cast<long long>(std::filesystem::file_size(path, ec));
+  if (vertices < 0 || faces < 0 || vertices > bytes || faces > bytes)
+    return problem = "the header's counts (" + std::to_string(vertices) + " vertices, " + std::to_string(faces) +
+                     " faces) do not fit a file of " + std::to_string(bytes) + " bytes", false;
+  soup.points.reserve(static_cast<std::size_t>(vertices));
+  for (long long v = 0; v < vertices; ++v) {
+    if (!next_line(words)) return problem = "truncated: the file ends at vertex " + std::to_string(v), false;
+    std::string x, y, z;
+    if (!(words >> x >> y >> z)) return problem = "vertex " + std::to_string(v) + " has fewer than three coordinates", false;
+    double c[3];
+    const std::string* text[3] = {&x, &y, &z};
+    for (int k = 0; k < 3; ++k) {
+      char* end = nullptr;
+      c[k] = std::strtod(text[k]->c_str(), &end);
+      if (end == text[k]->c_str() || *end != '\0')
+        return problem = "vertex " + std::to_string(v) + " has a coordinate '" + printable(*text[k]) + "' that is not a number", false;
+    }
+    soup.points.emplace_back(c[0], c[1], c[2]);
   }
-  return "";
+  soup.polygons.reserve(static_cast<std::size_t>(faces));
+  for (long long f = 0; f < faces; ++f) {
+    if (!next_line(words)) return problem = "truncated: the file ends at face " + std::to_string(f), false;
+    long long n = -1;
+    if (!(words >> n) || n < 0 || n > vertices)
+      return problem = "face " + std::to_string(f) + " does not start with a vertex count from 0 to " + std::to_string(vertices), false;
+    auto& polygon = soup.polygons.emplace_back();
+    for (long long k = 0; k < n; ++k) {
+      long long index = -1;
+      if (!(words >> index) || index < 0)
+        return problem = "face " + std::to_string(f) + " has a corner that is not a vertex index", false;
+      polygon.push_back(static_cast<std::size_t>(index));
+    }
+  }
+  return true;
 }
 
 // A PLY file is read into a Surface_mesh first, because that reader keeps every extra face
@@ -158,7 +220,10 @@ inline std::string off_face_count_problem(const std::string& path) {
 // labels).
 inline bool read_ply_with_labels(const std::string& path, const Read_options& options,
                                  Polygon_soup& soup) {
-  if (options.labels == Face_label_source::none || !ply_header_has_face_list(path)) return false;
+  bool has_face_list = false;
+  if (options.labels == Face_label_source::none || !ply_header_problem(path, has_face_list).empty() ||
+      !has_face_list)
+    return false;
   Surface_mesh mesh;
   {
     std::ifstream in(path, std::ios::binary);
@@ -286,14 +351,21 @@ PLUSHSEG_DECL Polygon_soup read_polygon_soup_file(const std::string& path,
   bool ok = false;
   try {
     if (ext == "off") {
-      if (const std::string problem = internal::off_face_count_problem(path); !problem.empty())
-        throw Input_error(path + ": " + problem);
-      std::ifstream in(path, std::ios::binary);
-      ok = CGAL::IO::read_OFF(in, soup.points, soup.polygons);
+      std::string problem;
+      ok = internal::read_ascii_off(path, soup, problem);
+      if (!ok && !problem.empty()) throw Input_error(path + ": " + problem);
+      if (!ok) {  // BINARY
+        soup = Polygon_soup();
+        std::ifstream in(path, std::ios::binary);
+        ok = CGAL::IO::read_OFF(in, soup.points, soup.polygons);
+      }
     } else if (ext == "obj") {
       std::ifstream in(path);
       ok = CGAL::IO::read_OBJ(in, soup.points, soup.polygons);
     } else if (ext == "ply") {
+      bool has_face_list = false;
+      if (const std::string problem = internal::ply_header_problem(path, has_face_list); !problem.empty())
+        throw Input_error(path + ": " + problem);
       ok = internal::read_ply_with_labels(path, options, soup);
       if (!ok) {
         soup = Polygon_soup();
@@ -310,7 +382,7 @@ PLUSHSEG_DECL Polygon_soup read_polygon_soup_file(const std::string& path,
   } catch (const Input_error&) {
     throw;
   } catch (const std::exception& e) {
-    throw Input_error(path + ": not a readable " + ext + " file (" + e.what() + ")");
+    throw Input_error(path + ": not a readable " + ext + " file (" + internal::printable(e.what()) + ")");
   }
   if (!ok || (soup.points.empty() && soup.polygons.empty())) {
     const std::string reason = internal::diagnose_unreadable_file(path, ext);
