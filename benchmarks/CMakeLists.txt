@@ -26,3 +26,9 @@ if(BUILD_TESTING)
            COMMAND developability_benchmark --benchmark_filter=one_test.*/1000
                    --benchmark_min_time=0.01)
 endif()
+
+# The paper's Table 1, rerun (README, "Benchmarks"): median of five runs per bundled model.
+find_package(CLI11 2.1 REQUIRED)
+add_executable(paper_table paper_table.cpp)
+target_link_libraries(paper_table PRIVATE plushseg_instances CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(paper_table PRIVATE PLUSHSEG_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
