@@ -241,6 +241,13 @@ void check_memory(const Command_line& cl, std::size_t faces) {
                                 std::to_string(std::lround(limit)) + " MB are available");
 }
 
+// "f:patch" from the seams of "e:seam" (--stop-after seams); returns the number of patches.
+std::size_t label_seam_patches(plushseg::Surface_mesh& mesh) {
+  const auto seams = mesh.property_map<plushseg::Edge_index, bool>("e:seam").first;
+  auto patch = mesh.add_property_map<plushseg::Face_index, std::size_t>("f:patch", 0).first;
+  return plushseg::label_patches(mesh, seams, patch);
+}
+
 int run(Command_line& cl) {
   using clock = std::chrono::steady_clock;
   plushseg::tool::Progress_bar bar(!cl.quiet && ::isatty(STDERR_FILENO));
@@ -333,9 +340,7 @@ int run(Command_line& cl) {
       pieces = std::move(developable.patches);
     }
   } else {
-    auto seam_map = segmented.mesh.property_map<plushseg::Edge_index, bool>("e:seam").first;
-    auto patch = segmented.mesh.add_property_map<plushseg::Face_index, std::size_t>("f:patch", 0).first;
-    patches = plushseg::label_patches(segmented.mesh, seam_map, patch);
+    patches = label_seam_patches(segmented.mesh);
   }
   Json simplification_report;
   std::vector<plushseg::Stage_timing> simplification_timings;
@@ -367,11 +372,9 @@ int run(Command_line& cl) {
         pieces = std::move(developable.patches);
       }
     } else {
-      auto seam_map = prepared.mesh.property_map<plushseg::Edge_index, bool>("e:seam").first;
-      auto patch_map = prepared.mesh.add_property_map<plushseg::Face_index, std::size_t>("f:patch", 0).first;
-      patches = plushseg::label_patches(prepared.mesh, seam_map, patch_map);
+      patches = label_seam_patches(prepared.mesh);
+      simplification_report["pieces_on_original"] = patches;
     }
-    if (!local) simplification_report["pieces_on_original"] = patches;
   }
   plushseg::Surface_mesh& mesh = prepared.mesh;
   auto seam_map = mesh.property_map<plushseg::Edge_index, bool>("e:seam").first;
