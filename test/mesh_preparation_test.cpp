@@ -9,7 +9,10 @@
 #include <CGAL/IO/STL.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 
 using namespace plushseg;
@@ -310,6 +313,120 @@ TEST(MeshPreparation, ReadsPlyFaceLabels) {
   for (Face_index f : m.mesh.faces()) ones += labels[f] == 1;
   EXPECT_GT(ones, 0u);
   EXPECT_LT(ones, m.mesh.number_of_faces());
+}
+
+namespace {
+
+// `value` as `size` bytes of the given endianness (host is little-endian on every CI machine,
+// checked below).
+template <class T>
+void put_binary(std::string& out, T value, bool big_endian) {
+  char bytes[sizeof(T)];
+  std::memcpy(bytes, &value, sizeof(T));
+  if (big_endian) std::reverse(bytes, bytes + sizeof(T));
+  out.append(bytes, sizeof(T));
+}
+
+// A tetrahedron as PLY with what real files carry besides positions and corners: an element
+// before the vertices, normals and colours, a face label, and 16-bit corner indices.
+std::string tetrahedron_ply(const std::string& format) {
+  const double points[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0.25, 0.25, 1}};
+  const unsigned short faces[4][3] = {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {2, 0, 3}};
+  std::string out = "ply\r\nformat " + format + " 1.0\ncomment made by the test\nelement camera 1\n"
+                    "property list uchar float view\nelement vertex 4\nproperty double x\nproperty float nx\n"
+                    "property double y\nproperty double z\nproperty uchar red\nelement face 4\n"
+                    "property uchar label\nproperty list ushort ushort vertex_indices\nend_header\n";
+  const bool ascii = format == "ascii", big = format == "binary_big_endian";
+  if (ascii) {
+    out += "2 0.5 0.25\n";
+    for (const auto& p : points) out += std::to_string(p[0]) + " 0 " + std::to_string(p[1]) + " " + std::to_string(p[2]) + " 255\n";
+    for (int f = 0; f < 4; ++f)
+      out += std::to_string(f == 3 ? 7 : 2) + " 3 " + std::to_string(faces[f][0]) + " " + std::to_string(faces[f][1]) + " " +
+             std::to_string(faces[f][2]) + "\n";
+    return out;
+  }
+  put_binary<unsigned char>(out, 2, big);
+  put_binary<float>(out, 0.5f, big);
+  put_binary<float>(out, 0.25f, big);
+  for (const auto& p : points) {
+    put_binary<double>(out, p[0], big);
+    put_binary<float>(out, 0.0f, big);
+    put_binary<double>(out, p[1], big);
+    put_binary<double>(out, p[2], big);
+    put_binary<unsigned char>(out, 255, big);
+  }
+  for (int f = 0; f < 4; ++f) {
+    put_binary<unsigned char>(out, f == 3 ? 7 : 2, big);
+    put_binary<unsigned short>(out, 3, big);
+    for (unsigned short v : faces[f]) put_binary<unsigned short>(out, v, big);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(MeshPreparation, ReadsPlyInEveryEncodingWithExtraElementsAndProperties) {
+  const std::uint16_t probe = 1;
+  ASSERT_EQ(*reinterpret_cast<const unsigned char*>(&probe), 1) << "the test writes little-endian by memcpy";
+  Temporary_directory dir;
+  for (const std::string format : {"ascii", "binary_little_endian", "binary_big_endian"}) {
+    const std::string path = dir.write(format + ".ply", tetrahedron_ply(format));
+    Read_options options;
+    options.labels = Face_label_source::ply_property;
+    const Polygon_soup soup = read_polygon_soup_file(path, options);
+    ASSERT_EQ(soup.points.size(), 4u) << format;
+    EXPECT_EQ(soup.points[3], Point_3(0.25, 0.25, 1)) << format;
+    ASSERT_EQ(soup.polygons.size(), 4u) << format;
+    EXPECT_EQ(soup.polygons[2], (std::vector<std::size_t>{1, 2, 3})) << format;
+    // Label values 2 and 7 become labels 0 and 1.
+    EXPECT_EQ(soup.face_labels, (std::vector<int>{0, 0, 0, 1})) << format;
+    EXPECT_EQ(soup.label_names, (std::vector<std::string>{"label 2", "label 7"})) << format;
+    const Prepared_mesh m = load_mesh(path, options);
+    EXPECT_TRUE(m.report.closed) << format;
+    EXPECT_EQ(m.report.faces, 4u) << format;
+    options.labels = Face_label_source::none;
+    EXPECT_TRUE(read_polygon_soup_file(path, options).face_labels.empty()) << format;
+  }
+}
+
+TEST(MeshPreparation, RejectsMalformedPlyWithOneClearLine) {
+  Temporary_directory dir;
+  const std::string good = tetrahedron_ply("binary_little_endian");
+  const std::string header_end = "end_header\n";
+  const std::size_t data = good.find(header_end) + header_end.size();
+  struct Case {
+    std::string name, contents, expected;
+  };
+  std::string huge_list = good.substr(0, data + 9 + 4 * 29 + 1);  // camera, vertices, a label
+  put_binary<unsigned short>(huge_list, 60000, false);
+  const std::vector<Case> cases = {
+      {"magic", "plx\nformat ascii 1.0\nend_header\n", "does not start with 'ply'"},
+      {"no_end", "ply\nformat ascii 1.0\nelement vertex 3\n", "no end_header"},
+      {"no_format", "ply\nelement vertex 0\nend_header\n", "no format line"},
+      {"format", "ply\nformat binary_middle_endian 1.0\nend_header\n", "unknown format"},
+      {"property_first", "ply\nformat ascii 1.0\nproperty float x\nend_header\n", "a property before any element"},
+      {"type", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float128 x\nend_header\n", "unknown property type"},
+      {"list_count", "ply\nformat ascii 1.0\nelement face 1\nproperty list float int vertex_indices\nend_header\n",
+       "integer count type"},
+      {"huge_count", "ply\nformat ascii 1.0\nelement vertex 99999999999\nend_header\n", "cannot hold"},
+      {"no_xyz", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nelement face 0\n"
+                 "property list uchar int vertex_indices\nend_header\n0\n", "no x, y and z"},
+      {"truncated", good.substr(0, good.size() - 3), "truncated or malformed: element 'face' 3"},
+      {"huge_list", huge_list, "the length of list 'vertex_indices'"},
+      {"negative", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                   "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n",
+       "has a corner that is not a vertex index"},
+      {"word_for_number", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n"
+                         "element face 0\nproperty list uchar int vertex_indices\nend_header\n0 zero 0\n",
+       "element 'vertex' 0, property 'y'"},
+  };
+  for (const Case& c : cases) {
+    const std::string path = dir.write(c.name + ".ply", c.contents);
+    const std::string message = load_error(path);
+    EXPECT_NE(message.find(c.expected), std::string::npos) << c.name << ": got \"" << message << "\"";
+    EXPECT_EQ(message.rfind(path, 0), 0u) << c.name;
+    EXPECT_EQ(message.find('\n'), std::string::npos) << c.name;
+  }
 }
 
 TEST(MeshPreparation, RejectsWhatCannotBeUsedWithOneClearLine) {

@@ -62,7 +62,8 @@ struct Polygon_soup {
 };
 
 /// Reads OFF (also COFF, NOFF), OBJ, PLY (ASCII or binary) or STL (ASCII or binary), chosen by
-/// the extension (case-insensitive), through CGAL's readers.
+/// the extension (case-insensitive): ASCII OFF and PLY by plushseg's own readers (CGAL 5.5's
+/// misbehave on malformed files), binary OFF, OBJ and STL by CGAL's.
 /// \throw Input_error with a one-line message "PATH: problem" when the file cannot be opened,
 ///        is empty, has an unknown extension, cannot be parsed, has no vertices or no faces,
 ///        has a non-finite coordinate, or has a face index out of range.

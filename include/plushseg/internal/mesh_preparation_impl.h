@@ -6,11 +6,11 @@
 
 #include <plushseg/errors.h>
 #include <plushseg/mesh_preparation.h>
+#include <plushseg/internal/ply_reader.h>
 
 #include <CGAL/IO/OBJ.h>
 #include <CGAL/exceptions.h>
 #include <CGAL/IO/OFF.h>
-#include <CGAL/IO/PLY.h>
 #include <CGAL/IO/STL.h>
 #include <CGAL/Polygon_mesh_processing/connected_components.h>
 #include <CGAL/Polygon_mesh_processing/manifoldness.h>
@@ -20,7 +20,6 @@
 #include <CGAL/Polygon_mesh_processing/repair_degeneracies.h>
 #include <CGAL/Polygon_mesh_processing/shape_predicates.h>
 #include <CGAL/Polygon_mesh_processing/triangulate_hole.h>
-#include <CGAL/Surface_mesh/IO/PLY.h>
 
 #include <Eigen/Dense>
 
@@ -74,73 +73,12 @@ inline void read_obj_face_labels(const std::string& path, Face_label_source sour
   }
 }
 
-template <class Value>
-bool copy_ply_face_labels(const Surface_mesh& mesh, const std::string& name,
-                          std::vector<int>& labels) {
-  auto [map, found] = mesh.property_map<Face_index, Value>("f:" + name);
-  if (!found) return false;
-  labels.clear();
-  for (Face_index f : mesh.faces()) labels.push_back(static_cast<int>(get(map, f)));
-  return true;
-}
-
 // `text` with control characters shown as '?', for a one-line message.
 inline std::string printable(std::string text) {
   for (char& c : text)
     if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) == 127) c = '?';
   return text;
 }
-
-// What CGAL 5.5's PLY readers cannot be trusted with (found by fuzzing): a property before
-// any element (PLY_reader::init takes back() of an empty vector). Returns the problem, or "".
-// `has_face_list` says whether the header has exactly one vertex and one face element, the
-// latter with a `vertex_indices` (or `vertex_index`) list: the Surface_mesh reader (used for
-// labels) reads an uninitialised flag otherwise.
-inline std::string ply_header_problem(const std::string& path, bool& has_face_list) {
-  std::ifstream in(path, std::ios::binary);
-  std::string line;
-  int elements = 0, vertex_elements = 0, face_elements = 0;
-  bool in_face = false, face_list = false;
-  has_face_list = false;
-  while (std::getline(in, line)) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    std::istringstream words(line);
-    std::string word;
-    words >> word;
-    if (word == "end_header") {
-      has_face_list = vertex_elements == 1 && face_elements == 1 && face_list;
-      return "";
-    }
-    if (word == "element") {
-      std::string name, count;
-      words >> name >> count;
-      // CGAL loops over the count even when the data has run out: only what the file can hold.
-      std::error_code ec;
-      const auto bytes = std::filesystem::file_size(path, ec);
-      if (count.empty() || count.find_first_not_of("0123456789") != std::string::npos || count.size() > 18 ||
-          std::stoull(count) > bytes)
-        return "element '" + printable(name) + "' has a count '" + printable(count) +
-               "' that is not a number of elements this file can hold";
-      ++elements;
-      in_face = name == "face";
-      vertex_elements += name == "vertex";
-      face_elements += in_face;
-    } else if (word == "property") {
-      if (elements == 0) return "a PLY property before any element";
-      std::string type, count_type, index_type, name;
-      words >> type;
-      static const std::set<std::string> count_types = {"char",  "uchar", "short", "ushort", "int",   "uint",
-                                                        "int8",  "uint8", "int16", "uint16", "int32", "uint32"};
-      static const std::set<std::string> index_types = {"int", "uint", "int32", "uint32"};
-      if (in_face && type == "list" && (words >> count_type >> index_type >> name) &&
-          (name == "vertex_indices" || name == "vertex_index") && count_types.count(count_type) &&
-          index_types.count(index_type))
-        face_list = true;
-    }
-  }
-  return "";  // no end_header: the reader says so
-}
-
 
 // ASCII OFF, read here rather than by CGAL 5.5's File_scanner_OFF, which on malformed input
 // converts negative or huge numbers to std::size_t and reads past its buffers (found by
@@ -215,45 +153,27 @@ inline bool read_ascii_off(const std::string& path, Polygon_soup& soup, std::str
   return true;
 }
 
-// A PLY file is read into a Surface_mesh first, because that reader keeps every extra face
-// property; a file that is not a manifold mesh falls back to the polygon-soup reader (without
-// labels).
-inline bool read_ply_with_labels(const std::string& path, const Read_options& options,
-                                 Polygon_soup& soup) {
-  bool has_face_list = false;
-  if (options.labels == Face_label_source::none || !ply_header_problem(path, has_face_list).empty() ||
-      !has_face_list)
-    return false;
-  Surface_mesh mesh;
-  {
-    std::ifstream in(path, std::ios::binary);
-    if (!CGAL::IO::read_PLY(in, mesh) || mesh.number_of_faces() == 0) return false;
+// A PLY file through plushseg's own reader (internal/ply_reader.h). The label property's
+// distinct non-negative values become labels 0, 1, ... in increasing order; negative values
+// mean "no label". Returns false with `problem` set when the file cannot be read.
+inline bool read_ply_file(const std::string& path, const Read_options& options, Polygon_soup& soup,
+                          std::string& problem) {
+  Ply_contents contents;
+  const std::string label_property = options.labels == Face_label_source::none ? "" : options.ply_label_property;
+  if (!read_ply(path, label_property, contents, problem)) return false;
+  soup.points = std::move(contents.points);
+  soup.polygons = std::move(contents.polygons);
+  std::set<long long> distinct;
+  for (long long l : contents.labels)
+    if (l >= 0) distinct.insert(l);
+  if (distinct.size() < 2 || contents.labels.size() != soup.polygons.size()) return true;  // no boundaries
+  std::map<long long, int> id;
+  for (long long l : distinct) {
+    id.emplace(l, static_cast<int>(id.size()));
+    soup.label_names.push_back(options.ply_label_property + " " + std::to_string(l));
   }
-  std::vector<int> labels;
-  const std::string& name = options.ply_label_property;
-  const bool found = copy_ply_face_labels<std::int32_t>(mesh, name, labels) ||
-                     copy_ply_face_labels<std::uint32_t>(mesh, name, labels) ||
-                     copy_ply_face_labels<std::int16_t>(mesh, name, labels) ||
-                     copy_ply_face_labels<std::uint16_t>(mesh, name, labels) ||
-                     copy_ply_face_labels<std::int8_t>(mesh, name, labels) ||
-                     copy_ply_face_labels<std::uint8_t>(mesh, name, labels);
-  if (!found) return false;
-  std::vector<std::size_t> index(mesh.number_of_vertices() + mesh.number_of_removed_vertices());
-  for (Vertex_index v : mesh.vertices()) {
-    index[v] = soup.points.size();
-    soup.points.push_back(mesh.point(v));
-  }
-  for (Face_index f : mesh.faces()) {
-    auto& polygon = soup.polygons.emplace_back();
-    for (Vertex_index v : CGAL::vertices_around_face(mesh.halfedge(f), mesh))
-      polygon.push_back(index[v]);
-  }
-  std::set<int> distinct(labels.begin(), labels.end());
-  if (distinct.size() < 2) return true;  // one label: no boundaries
-  int largest = *distinct.rbegin();
-  for (int i = 0; i <= largest; ++i) soup.label_names.push_back(name + " " + std::to_string(i));
-  for (int& l : labels) l = l < 0 ? -1 : l;
-  soup.face_labels = std::move(labels);
+  soup.face_labels.reserve(contents.labels.size());
+  for (long long l : contents.labels) soup.face_labels.push_back(l < 0 ? -1 : id.at(l));
   return true;
 }
 
@@ -363,15 +283,9 @@ PLUSHSEG_DECL Polygon_soup read_polygon_soup_file(const std::string& path,
       std::ifstream in(path);
       ok = CGAL::IO::read_OBJ(in, soup.points, soup.polygons);
     } else if (ext == "ply") {
-      bool has_face_list = false;
-      if (const std::string problem = internal::ply_header_problem(path, has_face_list); !problem.empty())
-        throw Input_error(path + ": " + problem);
-      ok = internal::read_ply_with_labels(path, options, soup);
-      if (!ok) {
-        soup = Polygon_soup();
-        std::ifstream in(path, std::ios::binary);
-        ok = CGAL::IO::read_PLY(in, soup.points, soup.polygons);
-      }
+      std::string problem;
+      if (!internal::read_ply_file(path, options, soup, problem)) throw Input_error(path + ": " + internal::printable(problem));
+      ok = true;
     } else if (ext == "stl") {
       std::ifstream in(path, std::ios::binary);
       ok = CGAL::IO::read_STL(in, soup.points, soup.polygons);
