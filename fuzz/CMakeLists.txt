@@ -39,17 +39,14 @@ foreach(target IN LISTS PLUSHSEG_FUZZ_TARGETS)
     else()
       set(max_len 4096)
     endif()
-    # Forked, so that one finding does not end the run; findings are kept as artifacts (and
-    # printed), but do not fail the test while fuzz/open/ holds known, unfixed ones.
+    # A bounded run from the seeds; it stops and fails at the first finding, which is written
+    # (with its stack) under the build tree, never into the sources.
     add_test(NAME fuzz.${target}
-             COMMAND ${program} -fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1
-                     -max_total_time=${PLUSHSEG_FUZZ_SECONDS} -max_len=${max_len}
+             COMMAND ${program} -max_total_time=${PLUSHSEG_FUZZ_SECONDS} -max_len=${max_len}
                      -timeout=60 -rss_limit_mb=3072
                      -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/artifacts/${target}-
                      ${work} ${regressions} ${seeds})
-    # libFuzzer exits 1 after a run with findings; the run passes when it ran its time.
-    set_tests_properties(fuzz.${target} PROPERTIES TIMEOUT 900
-                         PASS_REGULAR_EXPRESSION "fuzzed for [0-9]+ seconds")
+    set_tests_properties(fuzz.${target} PROPERTIES TIMEOUT 900)
   else()
     set(program ${target}_fuzz_replay)
     plushseg_fuzz_executable(${program} ${target} replay replay_main.cpp)

@@ -5,8 +5,8 @@
 // into a triangle soup (decode_soup below) so that mutations stay meshes; the seed corpus holds
 // closed solids, open sheets and non-manifold soups in that encoding (make_pipeline_seeds.py).
 //
-// The contract under test: a soup is either refused with a plushseg::Input_error (or, open
-// bugs, a Solver_error or Topology_error before seam removal), or every face ends up in exactly one piece, every piece is laid out without a flipped triangle, and
+// The contract under test: a soup is either refused with a plushseg::Input_error, or every
+// face ends up in exactly one piece, every piece is laid out without a flipped triangle, and
 // the sheet's pieces do not overlap.
 #include <plushseg/errors.h>
 #include <plushseg/pipeline.h>
@@ -55,18 +55,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   plushseg::Structural_seam_options structural;
   structural.threads = 1;
   const plushseg::Developable_patch_options test;
-  plushseg::Structural_seams seams;
-  plushseg::Local_seam_result local;
-  try {
-    seams = plushseg::generate_structural_seams(prepared, structural);
-    local = plushseg::generate_developable_patches(prepared, seams, test);
-  } catch (const plushseg::Error& e) {
-    // Documented (Solver_error, Topology_error), and a clean one-line failure of the tool, but
-    // not what should happen: some repaired soups are too degenerate for the conformal factor
-    // or leave a patch the disc cutter cannot open (fuzz/open/: open bugs).
-    if (std::getenv("PLUSHSEG_FUZZ_VERBOSE")) std::fprintf(stderr, "refused late: %s\n", e.what());
-    return 0;
-  }
+  plushseg::Structural_seams seams = plushseg::generate_structural_seams(prepared, structural);
+  plushseg::Local_seam_result local = plushseg::generate_developable_patches(prepared, seams, test);
   plushseg::Seam_removal_pipeline_options removal;
   removal.removal.threads = 1;
   std::vector<plushseg::Flattened_patch> pieces =

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <set>
 
 using namespace plushseg;
@@ -71,6 +72,35 @@ TEST(ConformalFactor, SolvesTheCurvatureEquationWithZeroMean) {
   }
   EXPECT_NEAR(weighted_mean, 0.0, 1e-10);
   EXPECT_LT(worst, 1e-6 * scale);
+}
+
+TEST(ConformalFactor, SolvesASliverBesideALargeComponent) {
+  // Found by fuzzing: next to a large sphere, a sliver triangle's mass shift (scaled by the
+  // total area) is lost in round-off against its cotangent weight of ~2600, and the shifted
+  // Laplacian has a zero pivot. The solver then fixes one vertex per component instead.
+  Surface_mesh mesh = test::icosphere(10.0, 3);
+  const Vertex_index a = mesh.add_vertex(Point_3(-0.45206, -0.0262638, 0.0157332));
+  const Vertex_index b = mesh.add_vertex(Point_3(0.467675, -0.0161544, -0.0185318));
+  const Vertex_index c = mesh.add_vertex(Point_3(0.474025, -0.0162202, -0.0188821));
+  mesh.add_face(a, b, c);
+  const auto g = internal::compute_cotangent_geometry(mesh, mesh.points());
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> shifted(internal::cotangent_laplacian(g, 1e-9 / g.total_area));
+  ASSERT_NE(shifted.info(), Eigen::Success) << "the case no longer shows the round-off";
+
+  const std::vector<double> phi = conformal_factor(mesh);
+  for (Vertex_index v : mesh.vertices())
+    if (v != a && v != b && v != c) EXPECT_NEAR(phi[v], 0.0, 2e-4);
+  // The triangle alone: boundary defects π − angle, mean zero, L φ = K_target − K.
+  const double sliver_area = g.mixed_area[a] + g.mixed_area[b] + g.mixed_area[c];
+  EXPECT_NEAR(g.mixed_area[a] * phi[a] + g.mixed_area[b] * phi[b] + g.mixed_area[c] * phi[c], 0.0, 1e-9);
+  Eigen::VectorXd x(static_cast<Eigen::Index>(phi.size()));
+  for (std::size_t i = 0; i < phi.size(); ++i) x[static_cast<Eigen::Index>(i)] = phi[i];
+  const Eigen::VectorXd lx = internal::cotangent_laplacian(g) * x;
+  const double budget = 3 * M_PI - (g.angle_sum[a] + g.angle_sum[b] + g.angle_sum[c]);
+  for (Vertex_index v : {a, b, c}) {
+    const double target = g.mixed_area[v] * budget / sliver_area - (M_PI - g.angle_sum[v]);
+    EXPECT_NEAR(lx[static_cast<Eigen::Index>(v)], target, 1e-6 * M_PI);
+  }
 }
 
 TEST(ConformalFactor, DoesNotDependOnScale) {

@@ -227,6 +227,19 @@ TEST(Patches, AnnulusAndHandlesGetTheirCut) {
     EXPECT_TRUE(p.view().is_disc()) << name;
     EXPECT_EQ(p.view().genus(), 0);
   }
+  // Found by fuzzing: a handle whose one boundary is a slit along a single edge. The
+  // shortest-path tree runs along one side of the slit; the other side must stay in the
+  // cotree (it was dropped with its edge), or no generator is left and nothing is cut.
+  for (std::size_t k : {0u, 17u, 101u}) {
+    Prepared_mesh m = load_mesh(test::data_path("torus.obj"));
+    Patch_fixture p(std::move(m.mesh));
+    set_seam(p.mesh, p.seams, p.seam_vertices, *std::next(p.mesh.edges().begin(), static_cast<long>(k)), true);
+    ASSERT_EQ(p.view().boundary_loops().size(), 1u);
+    ASSERT_EQ(p.view().genus(), 1);
+    EXPECT_FALSE(disc_cut(p.view(), p.weight).empty()) << "edge " << k;
+    EXPECT_GT(cut_to_disc(p.mesh, p.seams, p.seam_vertices, p.weight, p.all_faces()), 0u);
+    EXPECT_TRUE(p.view().is_disc()) << "edge " << k;
+  }
   // The genus-3 elephant cut by its structural seams: every patch a disc afterwards.
   Prepared_mesh elephant = load_mesh(test::data_path("elephant.off"));
   generate_structural_seams(elephant);

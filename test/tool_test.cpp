@@ -394,11 +394,40 @@ TEST(Tool, AwkwardSmallMeshesGetSewablePieces) {
     }
     two = out.str();
   }
+  // Found by the pipeline fuzzer (fuzz/regressions/pipeline/): a soup that repairs into a
+  // handle whose boundary runs along a slit, which the disc cutter once split in two ...
+  const std::string slit_handle =
+      "OFF\n24 48 0\n"
+      "2.8125 0 0\n2 0 0.8125\n1.1875 0 0\n2 0 -0.8125\n1.375 2.4375 0\n1 1.75 0.8125\n"
+      "0.625 1.0625 0\n1 1.75 -0.8125\n-1.375 2.4375 0\n-1 1.75 0.8125\n-0.625 1.0625 0\n"
+      "-1 1.375 -0.8125\n-2.8125 0 0\n-2 0 0.8125\n-1.1875 0 0\n-2 0 -0.8125\n-1.375 -2.4375 0\n"
+      "-1 -1.75 0.8125\n-0.625 -1.0625 0\n-1 -1.75 -0.8125\n1.375 -2.4375 0\n1 -1.75 0.8125\n"
+      "0.625 -1.0625 0\n1 -1.75 -0.8125\n3 0 4 5\n3 0 5 1\n3 1 5 6\n3 1 6 2\n3 2 6 7\n3 2 7 3\n"
+      "3 3 7 4\n3 3 4 0\n3 4 8 9\n3 4 9 5\n3 5 9 10\n3 5 10 6\n3 6 10 11\n3 6 1 0\n3 0 0 0\n"
+      "3 0 0 4\n3 8 12 13\n3 8 13 9\n3 9 13 14\n3 9 14 10\n3 10 14 15\n3 10 15 11\n3 11 15 12\n"
+      "3 11 12 8\n3 12 16 17\n3 12 17 13\n3 13 17 18\n3 13 18 14\n3 14 18 19\n3 14 19 15\n"
+      "3 15 19 16\n3 15 16 12\n3 16 20 21\n3 16 21 17\n3 17 21 22\n3 17 22 18\n3 18 22 23\n"
+      "3 18 23 19\n3 19 23 20\n3 19 20 16\n3 20 0 1\n3 20 1 21\n3 21 1 2\n3 21 2 22\n3 22 2 3\n"
+      "3 22 3 23\n3 23 3 0\n3 23 0 20\n";
+  // ... and loose slivers beside larger triangles, whose conformal-factor system the mass
+  // shift did not make definite.
+  const std::string slivers =
+      "OFF\n24 22 0\n"
+      "2.8125 0 0\n2 0 0.8125\n1.1875 -7.25 -2.25\n-2.25 0 -0.75\n0 1 -1.75\n-0.8125 1.5625 -8\n"
+      "-7.75 -7.6875 -8\n-7.6875 -7.9375 -7.9375\n-7.6875 -7.625 -7.9375\n-7.625 -7.875 -7.875\n"
+      "-7.625 -7.5625 -7.875\n0.75 0.4375 -0.75\n0.75 0.0625 1.5625\n1.5625 1.5625 1.5625\n"
+      "1.5625 1.5625 1.5625\n1.5625 1.5625 1.5625\n1.5625 1.5625 1.5625\n1.5625 1.5625 0.75\n"
+      "0.75 0 0\n-2 0 -0.8125\n-1.375 -2.4375 0\n-1 -1.75 0.8125\n-0.625 -1.0625 0\n"
+      "-1 -1.75 -0.8125\n3 6 17 8\n3 0 4 21\n3 18 15 8\n3 0 4 19\n3 9 0 4\n3 5 0 5\n3 1 1 5\n"
+      "3 6 1 6\n3 2 2 6\n3 7 2 7\n3 3 3 7\n3 4 3 4\n3 0 4 8\n3 9 4 9\n3 5 5 9\n3 10 5 10\n"
+      "3 6 8 10\n3 11 6 11\n3 7 7 11\n3 8 7 21\n3 6 6 6\n3 6 6 6\n";
   struct Case {
     std::string name, contents;
     int min_pieces;
   };
-  for (const Case& c : std::vector<Case>{{"tetrahedron.off", tetra, 1},
+  for (const Case& c : std::vector<Case>{{"slit_handle.off", slit_handle, 1},
+                                         {"slivers.off", slivers, 7},
+                                         {"tetrahedron.off", tetra, 1},
                                          {"quad_cube.off", quad_cube, 1},
                                          {"open_square.off", open_square, 1},
                                          {"two_icosahedra.off", two, 2}}) {

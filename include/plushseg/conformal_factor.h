@@ -58,7 +58,25 @@ class Conformal_factor_solver {
     // The shift is tiny next to the cotangent weights (which are scale-free) and scale-free
     // itself once divided by the total area.
     const double shift = 1e-9 / std::max(geometry_.total_area, 1e-300);
-    solver_.compute(internal::cotangent_laplacian(geometry_, shift));
+    Eigen::SparseMatrix<double> laplacian = internal::cotangent_laplacian(geometry_, shift);
+    solver_.compute(laplacian);
+    if (solver_.info() != Eigen::Success) {
+      // On slivers (cotangent weights of 1e3 and more next to areas of 1e-5: found by fuzzing)
+      // the shift drowns in round-off and a pivot comes out zero. Then the null space is
+      // removed exactly instead: φ is fixed to 0 at the first vertex of each component (the
+      // right-hand side sums to zero on each component, so the others solve as before).
+      pinned_.assign(nv, 0);
+      std::vector<char> seen(components_, 0);
+      for (std::size_t i = 0; i < nv; ++i)
+        if (!seen[component_[i]]) seen[component_[i]] = pinned_[i] = 1;
+      laplacian = internal::cotangent_laplacian(geometry_);
+      laplacian.prune([this](Eigen::Index i, Eigen::Index j, double) {
+        return i == j || (!pinned_[static_cast<std::size_t>(i)] && !pinned_[static_cast<std::size_t>(j)]);
+      });
+      for (std::size_t i = 0; i < nv; ++i)
+        if (pinned_[i]) laplacian.coeffRef(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)) = 1.0;
+      solver_.compute(laplacian);
+    }
     if (solver_.info() != Eigen::Success)
       throw Solver_error("conformal factor: the cotangent Laplacian could not be factorised");
   }
@@ -76,7 +94,7 @@ class Conformal_factor_solver {
     for (std::size_t i = 0; i < nv; ++i) {
       const std::size_t c = component_[i];
       const double target = area[c] > 0 ? geometry_.mixed_area[i] * budget[c] / area[c] : 0.0;
-      rhs[static_cast<Eigen::Index>(i)] = target - angle_defect[i];
+      rhs[static_cast<Eigen::Index>(i)] = pinned_.empty() || !pinned_[i] ? target - angle_defect[i] : 0.0;
     }
     const Eigen::VectorXd phi = solver_.solve(rhs);
     if (solver_.info() != Eigen::Success || !phi.allFinite())
@@ -113,6 +131,7 @@ class Conformal_factor_solver {
   internal::Cotangent_geometry geometry_;
   std::vector<std::size_t> component_;
   std::size_t components_ = 0;
+  std::vector<char> pinned_;  // empty unless the shifted Laplacian could not be factorised
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver_;
 };
 

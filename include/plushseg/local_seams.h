@@ -330,7 +330,7 @@ std::pair<std::vector<Edge_index>, const char*> split_patch(const Patch_view& vi
     std::vector<char> on_boundary(view.number_of_wedges(), 0);
     for (const auto& loop : view.boundary_loops())
       for (Halfedge_index h : loop) on_boundary[view.wedge_at_source(h)] = 1;
-    const internal::Adjacency graph = internal::wedge_graph(view, weights, false);
+    const internal::Adjacency graph = internal::wedge_graph(view, weights);
     // Start from the most distorted faces; without a flattening (the bound rejected the
     // patch), from the faces farthest from the boundary, which split it most evenly.
     std::vector<double> priority(nf, 0.0);
@@ -457,19 +457,7 @@ void develop_patches(const Surface_mesh& mesh, Seam_edge_map seams, Seam_vertex_
   while (!queue.empty()) {
     std::vector<Face_index> faces = std::move(queue.front());
     queue.pop_front();
-    // Make it a disc.
-    for (std::size_t step = 0;; ++step) {
-      const Patch_view view(mesh, seams, seam_vertices, faces);
-      if (view.is_disc()) break;
-      const std::vector<Edge_index> cut = disc_cut(view, weights);
-      if (cut.empty() || step > 4 * faces.size())
-        throw Topology_error("a patch of " + std::to_string(faces.size()) +
-                             " faces cannot be cut into a disc");
-      for (Edge_index e : cut) {
-        if (!seams[e]) ++result.disc_cut_edges;
-        set_seam(mesh, seams, seam_vertices, e, true);
-      }
-    }
+    result.disc_cut_edges += cut_to_disc(mesh, seams, seam_vertices, weights, faces);
     const Patch_view view(mesh, seams, seam_vertices, faces);
     Developability_result test = tester(view, options.test);
     ++result.tests;

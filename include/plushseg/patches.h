@@ -87,10 +87,9 @@ inline void set_seam(const Surface_mesh& mesh, Seam_edge_map seams, Seam_vertex_
 
 namespace internal {
 
-// The patch's wedges as a graph: arcs for interior edges (id = edge index) and, when
-// `with_boundary`, for boundary edges (id = -2 - edge index, so they can be told apart).
+// The patch's wedges as a graph, with an arc for each interior edge (id = edge index).
 template <class EdgeWeightMap>
-Adjacency wedge_graph(const Patch_view& patch, EdgeWeightMap weights, bool with_boundary) {
+Adjacency wedge_graph(const Patch_view& patch, EdgeWeightMap weights) {
   Adjacency graph(patch.number_of_wedges());
   for (const auto& e : patch.interior_edges()) {
     const double w = get(weights, e.edge);
@@ -98,15 +97,6 @@ Adjacency wedge_graph(const Patch_view& patch, EdgeWeightMap weights, bool with_
     graph[e.wedge_a].push_back({e.wedge_b, w, id});
     graph[e.wedge_b].push_back({e.wedge_a, w, id});
   }
-  if (with_boundary)
-    for (const auto& loop : patch.boundary_loops())
-      for (Halfedge_index h : loop) {
-        const Edge_index e = patch.mesh().edge(h);
-        const int a = patch.wedge_at_source(h), b = patch.wedge_at_target(h);
-        const int id = -2 - static_cast<int>(static_cast<std::size_t>(e));
-        graph[a].push_back({b, get(weights, e), id});
-        graph[b].push_back({a, get(weights, e), id});
-      }
   return graph;
 }
 
@@ -120,9 +110,10 @@ inline void add_interior_arcs(const std::vector<int>& arcs, std::vector<Edge_ind
 /// One step toward making `patch` a disc: the interior edges to cut. A closed patch gets a
 /// slit between two far-apart wedges; a patch with several boundary loops gets the shortest
 /// path (under `weights`) joining one of them to another; a patch with one boundary and a
-/// handle gets the loops of a tree–cotree decomposition (Eppstein 2003) with the shortest-path
-/// tree from a boundary wedge and the cotree maximising loop length (Erickson & Whittlesey
-/// 2005: the remaining loops are the shortest system). Empty for a disc.
+/// handle gets the generators of a tree–cotree decomposition (Eppstein 2003) of the patch with
+/// its boundary contracted to a point: the shortest-path tree from the boundary and the cotree
+/// maximising loop length (Erickson & Whittlesey 2005: the remaining loops are the shortest
+/// system). Empty for a disc.
 template <class EdgeWeightMap>
 std::vector<Edge_index> disc_cut(const Patch_view& patch, EdgeWeightMap weights) {
   std::vector<Edge_index> cut;
@@ -130,7 +121,7 @@ std::vector<Edge_index> disc_cut(const Patch_view& patch, EdgeWeightMap weights)
   const auto& loops = patch.boundary_loops();
   if (loops.empty()) {
     // Double sweep for two far-apart wedges, then the path between them.
-    const internal::Adjacency graph = internal::wedge_graph(patch, weights, false);
+    const internal::Adjacency graph = internal::wedge_graph(patch, weights);
     auto farthest = [](const internal::Search_tree& t) {
       int best = 0;
       for (int v = 0; v < static_cast<int>(t.distance.size()); ++v)
@@ -148,7 +139,7 @@ std::vector<Edge_index> disc_cut(const Patch_view& patch, EdgeWeightMap weights)
       for (Halfedge_index h : loops[l]) loop_of[patch.wedge_at_source(h)] = static_cast<int>(l);
     std::vector<int> sources;
     for (Halfedge_index h : loops[0]) sources.push_back(patch.wedge_at_source(h));
-    const internal::Adjacency graph = internal::wedge_graph(patch, weights, false);
+    const internal::Adjacency graph = internal::wedge_graph(patch, weights);
     int reached = -1;
     const internal::Search_tree t = internal::shortest_paths(
         graph, sources, [&](int v) { return loop_of[v] <= 0; },
@@ -160,54 +151,67 @@ std::vector<Edge_index> disc_cut(const Patch_view& patch, EdgeWeightMap weights)
     internal::add_interior_arcs(internal::tree_path(t, reached), cut);
     return cut;
   }
-  // One boundary loop, genus > 0: tree–cotree from a boundary root.
-  const internal::Adjacency graph = internal::wedge_graph(patch, weights, true);
-  const int root = patch.wedge_at_source(loops[0].front());
-  const internal::Search_tree tree = internal::shortest_paths(graph, {root});
-  std::vector<char> in_tree_interior(patch.mesh().number_of_edges(), 0);
-  std::vector<char> in_tree_boundary(patch.mesh().number_of_edges(), 0);
-  for (int v = 0; v < static_cast<int>(patch.number_of_wedges()); ++v) {
-    const int id = tree.parent_arc[v];
-    if (id >= 0) in_tree_interior[id] = 1;
-    if (id <= -2) in_tree_boundary[-2 - id] = 1;
-  }
+  // One boundary loop, genus > 0: tree–cotree with the boundary contracted to the root. The
+  // primal tree is the shortest-path tree from every boundary wedge over interior edges, the
+  // cotree spans the faces over the other interior edges; the 2g edges left out close the
+  // generators, each a boundary-to-boundary path. (A tree that also ran along the boundary,
+  // with a virtual face capping the hole, gave generators that could cut the patch in two,
+  // because the cap may touch the cut disc in more than one place: found by fuzzing.)
+  const internal::Adjacency graph = internal::wedge_graph(patch, weights);
+  std::vector<int> boundary_wedges;
+  for (Halfedge_index h : loops[0]) boundary_wedges.push_back(patch.wedge_at_source(h));
+  const internal::Search_tree tree = internal::shortest_paths(graph, boundary_wedges);
+  for (int v = 0; v < static_cast<int>(patch.number_of_wedges()); ++v)
+    if (!tree.reached(v)) throw Topology_error("disc_cut: a wedge of the patch is not joined to its boundary");
+  std::vector<char> in_tree(patch.mesh().number_of_edges(), 0);
+  for (int v = 0; v < static_cast<int>(patch.number_of_wedges()); ++v)
+    if (tree.parent_arc[v] >= 0) in_tree[static_cast<std::size_t>(tree.parent_arc[v])] = 1;
   struct Dual_edge {
     double loop_length;
-    int face_a, face_b;  // face_b = F: the virtual face beyond the boundary
-    int wedge_a, wedge_b;
-    int id;
+    int face_a, face_b, wedge_a, wedge_b;
+    Edge_index edge;
   };
-  const int virtual_face = static_cast<int>(patch.number_of_faces());
   std::vector<Dual_edge> dual;
   for (const auto& e : patch.interior_edges()) {
-    const std::size_t k = e.edge;
-    if (in_tree_interior[k]) continue;
-    dual.push_back({tree.distance[e.wedge_a] + get(weights, e.edge) + tree.distance[e.wedge_b],
-                    e.face_a, e.face_b, e.wedge_a, e.wedge_b, static_cast<int>(k)});
-  }
-  for (Halfedge_index h : loops[0]) {
-    const Edge_index e = patch.mesh().edge(h);
-    if (in_tree_boundary[static_cast<std::size_t>(e)]) continue;
-    const int a = patch.wedge_at_source(h), b = patch.wedge_at_target(h);
-    dual.push_back({tree.distance[a] + get(weights, e) + tree.distance[b],
-                    patch.local_face(patch.mesh().face(h)), virtual_face, a, b,
-                    -2 - static_cast<int>(static_cast<std::size_t>(e))});
+    if (in_tree[static_cast<std::size_t>(e.edge)]) continue;
+    dual.push_back({tree.distance[e.wedge_a] + get(weights, e.edge) + tree.distance[e.wedge_b], e.face_a,
+                    e.face_b, e.wedge_a, e.wedge_b, e.edge});
   }
   std::stable_sort(dual.begin(), dual.end(), [](const Dual_edge& x, const Dual_edge& y) {
     return x.loop_length > y.loop_length;
   });
-  internal::Union_find cotree(patch.number_of_faces() + 1);
+  internal::Union_find cotree(patch.number_of_faces());
   for (const Dual_edge& d : dual) {
-    if (cotree.unite(static_cast<std::size_t>(d.face_a), static_cast<std::size_t>(d.face_b)))
-      continue;
-    // Left out of both trees: its loop through the root is a generator.
-    if (d.id >= 0) cut.push_back(Edge_index(static_cast<Surface_mesh::size_type>(d.id)));
+    if (cotree.unite(static_cast<std::size_t>(d.face_a), static_cast<std::size_t>(d.face_b))) continue;
+    // Left out of both trees: with its two tree paths, a generator.
+    cut.push_back(d.edge);
     internal::add_interior_arcs(internal::tree_path(tree, d.wedge_a), cut);
     internal::add_interior_arcs(internal::tree_path(tree, d.wedge_b), cut);
   }
   std::sort(cut.begin(), cut.end());
   cut.erase(std::unique(cut.begin(), cut.end()), cut.end());
   return cut;
+}
+
+/// Cuts the patch made of `faces` (a union of components of the mesh cut along `seams`) with
+/// disc_cut() until it is a disc, adding the cuts to `seams` (and `seam_vertices`).
+/// Returns the number of edges that became seams; 0 for a disc.
+/// \throw Topology_error if the patch cannot be made a disc.
+template <class EdgeWeightMap>
+std::size_t cut_to_disc(const Surface_mesh& mesh, Seam_edge_map seams, Seam_vertex_map seam_vertices,
+                        EdgeWeightMap weights, const std::vector<Face_index>& faces) {
+  std::size_t added = 0;
+  for (std::size_t step = 0;; ++step) {
+    const Patch_view view(mesh, seams, seam_vertices, faces);
+    if (view.is_disc()) return added;
+    const std::vector<Edge_index> cut = disc_cut(view, weights);
+    if (cut.empty() || step > 4 * faces.size())
+      throw Topology_error("a patch of " + std::to_string(faces.size()) + " faces cannot be cut into a disc");
+    for (Edge_index e : cut) {
+      if (!seams[e]) ++added;
+      set_seam(mesh, seams, seam_vertices, e, true);
+    }
+  }
 }
 
 struct Disc_cut_result {
@@ -217,28 +221,16 @@ struct Disc_cut_result {
 
 /// Cuts every patch of `face_patch` (label_patches()) that is not a disc until it is one,
 /// adding the cut edges to `seams` (and `seam_vertices`). Patches keep their faces.
-/// 	hrow Topology_error if a patch cannot be made a disc (a non-manifold patch).
+/// \throw Topology_error if a patch cannot be made a disc.
 template <class EdgeWeightMap, class FacePatchMap>
 Disc_cut_result cut_patches_to_discs(const Surface_mesh& mesh, Seam_edge_map seams,
                                      Seam_vertex_map seam_vertices, EdgeWeightMap weights,
                                      FacePatchMap face_patch, std::size_t patch_count) {
   Disc_cut_result result;
   for (const auto& faces : faces_by_patch(mesh, face_patch, patch_count)) {
-    bool counted = false;
-    for (std::size_t step = 0;; ++step) {
-      const Patch_view view(mesh, seams, seam_vertices, faces);
-      if (view.is_disc()) break;
-      const std::vector<Edge_index> cut = disc_cut(view, weights);
-      if (cut.empty() || step > 4 * faces.size())
-        throw Topology_error("a patch of " + std::to_string(faces.size()) +
-                             " faces cannot be cut into a disc");
-      if (!counted) ++result.patches_cut;
-      counted = true;
-      for (Edge_index e : cut) {
-        if (!seams[e]) ++result.cut_edges;
-        set_seam(mesh, seams, seam_vertices, e, true);
-      }
-    }
+    const std::size_t added = cut_to_disc(mesh, seams, seam_vertices, weights, faces);
+    result.cut_edges += added;
+    if (added > 0) ++result.patches_cut;
   }
   return result;
 }
