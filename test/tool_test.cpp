@@ -421,11 +421,31 @@ TEST(Tool, AwkwardSmallMeshesGetSewablePieces) {
       "-1 -1.75 -0.8125\n3 6 17 8\n3 0 4 21\n3 18 15 8\n3 0 4 19\n3 9 0 4\n3 5 0 5\n3 1 1 5\n"
       "3 6 1 6\n3 2 2 6\n3 7 2 7\n3 3 3 7\n3 4 3 4\n3 0 4 8\n3 9 4 9\n3 5 5 9\n3 10 5 10\n"
       "3 6 8 10\n3 11 6 11\n3 7 7 11\n3 8 7 21\n3 6 6 6\n3 6 6 6\n";
+  // ... and one where only single triangles fail the final flattening's test (which then
+  // returned its pieces emptied). A triangle cannot change its side lengths, so one seam stays
+  // a little over the 0.5 % the checks allow: the pieces must be whole, unflipped and apart.
+  const std::string failing_triangles =
+      "OFF\n24 48 0\n"
+      "2.8125 0 0\n2 0 0.8125\n-7.0625 0 0\n-7.9375 -8 -8\n-8 -8 -8\n-8 -7.8125 0.8125\n"
+      "0.625 1.0625 0\n2.9375 -1.875 -6.75\n-6.8125 -6.75 -7\n-6.75 -8 -7.9375\n"
+      "-7.9375 -7.875 -6.6875\n-7.9375 -6.6875 -6.75\n-6.6875 -7.3125 -7.625\n"
+      "-7.3125 -7.5625 -7.5625\n-7.3125 -7.5 -7.5625\n-7.5 -7.75 -7.5\n-7.25 -7.1875 -7.25\n"
+      "-7.1875 -7.4375 -7.4375\n-7.1875 -7.125 -7.4375\n-7.125 -7.375 -7.375\n"
+      "-7.125 -7.0625 -7.375\n-7.0625 -7.3125 -7.3125\n0.625 -8 -8\n-8 -7.5 -5.25\n3 16 17 12\n"
+      "3 17 13 13\n3 17 18 13\n3 18 14 14\n3 18 19 14\n3 19 15 22\n3 23 18 23\n3 19 19 23\n"
+      "3 20 19 20\n3 16 20 0\n3 1 20 1\n3 21 21 1\n3 2 21 11\n3 6 11 7\n3 7 1 8\n3 7 8 4\n"
+      "3 8 12 13\n3 8 13 9\n3 9 13 14\n3 9 14 10\n3 10 14 15\n3 10 15 11\n3 11 15 12\n3 3 12 8\n"
+      "3 12 16 17\n3 12 17 13\n3 13 22 21\n3 2 21 1\n3 1 21 20\n3 14 19 15\n3 15 19 16\n"
+      "3 15 16 12\n3 16 20 21\n3 16 21 17\n3 17 21 22\n3 17 22 18\n3 18 22 23\n3 18 23 19\n"
+      "3 19 23 20\n3 19 20 16\n3 20 0 1\n3 20 1 0\n3 0 0 22\n3 21 2 22\n3 22 2 3\n3 22 3 23\n"
+      "3 23 3 0\n3 23 0 20\n";
   struct Case {
     std::string name, contents;
     int min_pieces;
+    bool sides_agree = true;
   };
   for (const Case& c : std::vector<Case>{{"slit_handle.off", slit_handle, 1},
+                                         {"failing_triangles.off", failing_triangles, 1, false},
                                          {"slivers.off", slivers, 7},
                                          {"tetrahedron.off", tetra, 1},
                                          {"quad_cube.off", quad_cube, 1},
@@ -436,7 +456,14 @@ TEST(Tool, AwkwardSmallMeshesGetSewablePieces) {
     ASSERT_EQ(r.status, 0) << c.name << ": " << r.err;
     const auto report = nlohmann::json::parse(read_file(out + "/report.json"));
     EXPECT_GE(report["pieces"]["count"].get<int>(), c.min_pieces) << c.name;
-    EXPECT_TRUE(report["final_flattening"]["checks"]["passed"].get<bool>()) << c.name;
+    const auto& checks = report["final_flattening"]["checks"];
+    EXPECT_TRUE(checks["passed"].get<bool>() || !c.sides_agree) << c.name;
+    EXPECT_EQ(checks["flipped_faces"].get<int>(), 0) << c.name;
+    EXPECT_EQ(checks["self_overlapping_pieces"].get<int>(), 0) << c.name;
+    EXPECT_LT(checks["worst_seam_mismatch"].get<double>(), 0.02) << c.name;
+    std::size_t faces = 0;
+    for (const auto& piece : report["pieces"]["list"]) faces += piece["faces"].get<std::size_t>();
+    EXPECT_EQ(faces, report["preparation"]["faces"].get<std::size_t>()) << c.name;
     EXPECT_TRUE(report["sheet"]["pieces_disjoint"].get<bool>()) << c.name;
     EXPECT_GE(report["sheet"]["pdf_pages"].get<int>(), 2) << c.name;
   }

@@ -19,7 +19,9 @@
 #include <plushseg/seam_graph.h>
 #include <plushseg/seam_removal.h>
 
+#include <algorithm>
 #include <cmath>
+#include <deque>
 #include <limits>
 #include <vector>
 
@@ -206,6 +208,9 @@ Final_flattening_result finalize_pieces(const Surface_mesh& mesh, Seam_edge_map 
     std::vector<char> split(pieces.size(), 0);
     for (std::size_t p = 0; p < pieces.size(); ++p)
       split[p] = !failed[p].face_area_change.empty() && pieces[p].faces.size() > 1;
+    // Nothing to split (only single triangles failed): the pieces stay as they are. (Found by
+    // fuzzing: this used to leave them moved from, empty.)
+    if (std::none_of(split.begin(), split.end(), [](char c) { return c != 0; })) break;
     std::deque<std::vector<Face_index>> parts;
     std::vector<Flattened_patch> kept;
     for (std::size_t k = 0; k < pieces.size(); ++k) {
@@ -227,7 +232,6 @@ Final_flattening_result finalize_pieces(const Surface_mesh& mesh, Seam_edge_map 
       }
       ++total.split_pieces;
     }
-    if (parts.empty()) break;
     ++total.split_rounds;
     Local_seam_result developed;
     develop_patches(mesh, seams, seam_vertices, weights, tester, local, std::move(parts), developed);
