@@ -13,8 +13,9 @@
 #include <CGAL/boost/graph/iterator.h>
 
 #include <array>
-#include <cstddef>
 #include <algorithm>
+#include <cstddef>
+#include <numeric>
 #include <utility>
 #include <vector>
 
@@ -60,39 +61,64 @@ class Patch_view {
   Patch_view(const Surface_mesh& mesh, EdgeSeamMap seams, VertexSeamMap seam_vertices,
              const FaceRange& faces)
       : mesh_(&mesh) {
-    using Mesh_cut = CGAL::Seam_mesh<Surface_mesh, EdgeSeamMap, VertexSeamMap>;
-    const Mesh_cut seam_mesh(mesh, seams, seam_vertices);
+    (void)seam_vertices;  // the wedges follow from `seams`, with which it agrees
     for (Face_index f : faces) faces_.push_back(f);
     by_face_.reserve(faces_.size());
     for (std::size_t i = 0; i < faces_.size(); ++i) by_face_.emplace_back(faces_[i], static_cast<int>(i));
     std::sort(by_face_.begin(), by_face_.end());
-    // Wedges by Seam_mesh's canonical halfedge, through a per-thread scratch table over the
-    // mesh's halfedges (cleared again below): the view costs O(patch), not O(mesh).
-    thread_local std::vector<int> wedge_of;
-    if (wedge_of.size() < 2 * mesh.number_of_halfedges()) wedge_of.assign(2 * mesh.number_of_halfedges(), -1);
-    std::vector<std::size_t> used_keys;
+    // Local face indices through a per-thread scratch table over the mesh's faces (reset
+    // again on the way out): the view costs O(patch), not O(mesh), and needs no search.
+    thread_local std::vector<int> local_of;
+    if (local_of.size() < mesh.number_of_faces()) local_of.assign(mesh.number_of_faces(), -1);
+    struct Reset {
+      std::vector<int>& table;
+      const std::vector<Face_index>& faces;
+      ~Reset() {
+        for (Face_index f : faces) table[f] = -1;
+      }
+    } reset{local_of, faces_};
+    for (std::size_t i = 0; i < faces_.size(); ++i) local_of[faces_[i]] = static_cast<int>(i);
     halfedges_.resize(faces_.size());
     wedges_.resize(faces_.size());
     boundary_.resize(faces_.size());
     for (std::size_t i = 0; i < faces_.size(); ++i) {
       Halfedge_index h = mesh.halfedge(faces_[i]);
-      if (mesh.next(mesh.next(mesh.next(h))) != h) {
-        for (std::size_t key : used_keys) wedge_of[key] = -1;
+      if (mesh.next(mesh.next(mesh.next(h))) != h)
         throw Topology_error("Patch_view: the patch has a face that is not a triangle");
-      }
       for (int k = 0; k < 3; ++k, h = mesh.next(h)) {
         halfedges_[i][k] = h;
-        const auto vd = CGAL::target(typename Mesh_cut::halfedge_descriptor(h), seam_mesh);
-        const std::size_t key = static_cast<std::size_t>(vd.hd.tmhd) * 2 + (vd.hd.seam ? 1 : 0);
-        if (wedge_of[key] < 0) {
-          wedge_of[key] = static_cast<int>(wedge_vertex_.size());
-          used_keys.push_back(key);
-          wedge_vertex_.push_back(mesh.target(h));
-        }
-        wedges_[i][k] = wedge_of[key];
         boundary_[i][k] = get(seams, mesh.edge(h)) || mesh.is_border(mesh.opposite(h));
       }
     }
+    // Wedges: the corners at a vertex joined across the interior edges around it (what
+    // CGAL::Seam_mesh calls a vertex, found here without walking around every vertex).
+    // Corner k of face i is 3i + k; wedges are numbered in the order of their first corner.
+    std::vector<int> parent(3 * faces_.size());
+    std::iota(parent.begin(), parent.end(), 0);
+    auto find = [&parent](int c) {
+      while (parent[c] != c) c = parent[c] = parent[parent[c]];
+      return c;
+    };
+    for (std::size_t i = 0; i < faces_.size(); ++i)
+      for (int k = 0; k < 3; ++k) {
+        if (boundary_[i][k]) continue;
+        const Halfedge_index o = mesh.opposite(halfedges_[i][k]);
+        const int j = local_of[mesh.face(o)];
+        if (j < 0) throw Invalid_argument("Patch_view: a non-seam edge leaves the patch");
+        // The target of h is the source of o, i.e. the target of o's predecessor in face j.
+        const int a = find(static_cast<int>(3 * i) + k), b = find(3 * j + (corner_of(j, o) + 2) % 3);
+        if (a != b) parent[std::max(a, b)] = std::min(a, b);
+      }
+    std::vector<int> wedge_of_root(3 * faces_.size(), -1);
+    for (std::size_t i = 0; i < faces_.size(); ++i)
+      for (int k = 0; k < 3; ++k) {
+        int& wedge = wedge_of_root[find(static_cast<int>(3 * i) + k)];
+        if (wedge < 0) {
+          wedge = static_cast<int>(wedge_vertex_.size());
+          wedge_vertex_.push_back(mesh.target(halfedges_[i][k]));
+        }
+        wedges_[i][k] = wedge;
+      }
     // Junctions on the boundary: vertices where the seams (and the mesh border) do not just
     // pass through, i.e. where their valence is not 2.
     junction_.resize(faces_.size());
@@ -106,7 +132,6 @@ class Patch_view {
           valence += get(seams, mesh.edge(g)) || mesh.is_border(mesh.edge(g));
         junction_[i][k] = valence != 2;
       }
-    for (std::size_t key : used_keys) wedge_of[key] = -1;
     // Boundary halfedges and interior edges.
     std::size_t boundary_count = 0;
     for (std::size_t i = 0; i < faces_.size(); ++i)
@@ -117,8 +142,7 @@ class Patch_view {
           continue;
         }
         const Halfedge_index o = mesh.opposite(h);
-        const int other = local_face(mesh.face(o));
-        if (other < 0) throw Invalid_argument("Patch_view: a non-seam edge leaves the patch");
+        const int other = local_of[mesh.face(o)];
         if (h < o)
           interior_.push_back({mesh.edge(h), wedge_at_source(static_cast<int>(i), k),
                                wedges_[i][k], static_cast<int>(i), other});
@@ -139,7 +163,7 @@ class Patch_view {
           int gi = fi, gk = (fk + 1) % 3;
           while (!boundary_[gi][gk]) {
             g = mesh.next(mesh.opposite(g));
-            gi = local_face(mesh.face(g));
+            gi = local_of[mesh.face(g)];
             gk = corner_of(gi, g);
           }
           fi = gi;
