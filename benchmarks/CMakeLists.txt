@@ -11,6 +11,11 @@ target_link_libraries(developability_benchmark PRIVATE plushseg_instances benchm
 target_compile_definitions(developability_benchmark PRIVATE
   PLUSHSEG_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
+add_executable(stages_benchmark stages_benchmark.cpp)
+target_link_libraries(stages_benchmark PRIVATE plushseg_io benchmark::benchmark)
+target_compile_definitions(stages_benchmark PRIVATE
+  PLUSHSEG_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+
 add_executable(pipeline_benchmark pipeline_benchmark.cpp)
 target_link_libraries(pipeline_benchmark PRIVATE plushseg_instances benchmark::benchmark)
 target_compile_definitions(pipeline_benchmark PRIVATE
@@ -22,6 +27,8 @@ if(BUILD_TESTING)
   add_test(NAME benchmark.smoke
            COMMAND structural_seams_benchmark --benchmark_filter=/triceratops
                    --benchmark_min_time=0.01)
+  add_test(NAME benchmark.stages_smoke
+           COMMAND stages_benchmark --benchmark_filter=/triceratops --benchmark_min_time=0.01)
   add_test(NAME benchmark.developability_smoke
            COMMAND developability_benchmark --benchmark_filter=one_test.*/1000
                    --benchmark_min_time=0.01)
@@ -32,3 +39,8 @@ find_package(CLI11 2.1 REQUIRED)
 add_executable(paper_table paper_table.cpp)
 target_link_libraries(paper_table PRIVATE plushseg_instances CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(paper_table PRIVATE PLUSHSEG_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+
+# The scaling series (README, "Benchmarks"): one model remeshed from 2k to 200k vertices.
+add_executable(scaling_series scaling_series.cpp)
+target_link_libraries(scaling_series PRIVATE plushseg_instances CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(scaling_series PRIVATE PLUSHSEG_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

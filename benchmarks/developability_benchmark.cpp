@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 //
 // One developability test (each tester, and the bound alone) on patches of about 1k, 5k and
-// 20k faces, grown from a face of armadillo; and the whole local-seam stage per mesh.
+// 20k faces, grown from a face of armadillo (the whole local-seam stage: stages_benchmark).
 #include <plushseg/developability.h>
 #include <plushseg/patches.h>
 #include <plushseg/pipeline.h>
@@ -83,31 +83,9 @@ void bound_only(benchmark::State& state) {
   }
 }
 
-void local_seams(benchmark::State& state, std::string name) {
-  for (auto _ : state) {
-    state.PauseTiming();
-    Prepared_mesh m = load_mesh(path_of(name));
-    Structural_seam_options options;
-    options.threads = 1;
-    Structural_seams s = generate_structural_seams(m, options);
-    state.ResumeTiming();
-    benchmark::DoNotOptimize(generate_developable_patches(m, s));
-  }
-}
-
 BENCHMARK_TEMPLATE(one_test, Arap_tester)->Arg(1000)->Arg(5000)->Arg(20000)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(one_test, Lpfb_tester)->Arg(1000)->Arg(5000)->Arg(20000)->Unit(benchmark::kMillisecond);
 BENCHMARK(bound_only)->Arg(1000)->Arg(5000)->Arg(20000)->Unit(benchmark::kMillisecond);
-
-const bool registered = [] {
-  for (const char* name : {"triceratops.off", "bear.off", "stuffedtoy.obj"}) {
-    const std::string n(name);
-    benchmark::RegisterBenchmark(("local_seams/" + n.substr(0, n.find('.'))).c_str(),
-                                 [n](benchmark::State& s) { local_seams(s, n); })
-        ->Unit(benchmark::kMillisecond);
-  }
-  return true;
-}();
 
 }  // namespace
 
