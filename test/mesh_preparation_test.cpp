@@ -30,6 +30,23 @@ std::string load_error(const std::string& path) {
   return "";
 }
 
+// A file that must be refused, and a part of the one-line message it must get.
+struct Refused_file {
+  std::string name, contents, expected;
+};
+
+// Writes each file into `dir` and checks its message: it contains the expected part, starts
+// with the path and is one line.
+void expect_refused_with_one_line(const Temporary_directory& dir, const std::vector<Refused_file>& cases) {
+  for (const Refused_file& c : cases) {
+    const std::string path = dir.write(c.name, c.contents);
+    const std::string message = load_error(path);
+    EXPECT_NE(message.find(c.expected), std::string::npos) << c.name << ": got \"" << message << "\"";
+    EXPECT_EQ(message.rfind(path, 0), 0u) << c.name << ": message must start with the path";
+    EXPECT_EQ(message.find('\n'), std::string::npos) << c.name;
+  }
+}
+
 double bbox_diagonal(const Surface_mesh& mesh) {
   CGAL::Bbox_3 box;
   for (Vertex_index v : mesh.vertices()) box += mesh.point(v).bbox();
@@ -394,48 +411,35 @@ TEST(MeshPreparation, RejectsMalformedPlyWithOneClearLine) {
   const std::string good = tetrahedron_ply("binary_little_endian");
   const std::string header_end = "end_header\n";
   const std::size_t data = good.find(header_end) + header_end.size();
-  struct Case {
-    std::string name, contents, expected;
-  };
   std::string huge_list = good.substr(0, data + 9 + 4 * 29 + 1);  // camera, vertices, a label
   put_binary<unsigned short>(huge_list, 60000, false);
-  const std::vector<Case> cases = {
-      {"magic", "plx\nformat ascii 1.0\nend_header\n", "does not start with 'ply'"},
-      {"no_end", "ply\nformat ascii 1.0\nelement vertex 3\n", "no end_header"},
-      {"no_format", "ply\nelement vertex 0\nend_header\n", "no format line"},
-      {"format", "ply\nformat binary_middle_endian 1.0\nend_header\n", "unknown format"},
-      {"property_first", "ply\nformat ascii 1.0\nproperty float x\nend_header\n", "a property before any element"},
-      {"type", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float128 x\nend_header\n", "unknown property type"},
-      {"list_count", "ply\nformat ascii 1.0\nelement face 1\nproperty list float int vertex_indices\nend_header\n",
+  expect_refused_with_one_line(dir, {
+      {"magic.ply", "plx\nformat ascii 1.0\nend_header\n", "does not start with 'ply'"},
+      {"no_end.ply", "ply\nformat ascii 1.0\nelement vertex 3\n", "no end_header"},
+      {"no_format.ply", "ply\nelement vertex 0\nend_header\n", "no format line"},
+      {"format.ply", "ply\nformat binary_middle_endian 1.0\nend_header\n", "unknown format"},
+      {"property_first.ply", "ply\nformat ascii 1.0\nproperty float x\nend_header\n", "a property before any element"},
+      {"type.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float128 x\nend_header\n", "unknown property type"},
+      {"list_count.ply", "ply\nformat ascii 1.0\nelement face 1\nproperty list float int vertex_indices\nend_header\n",
        "integer count type"},
-      {"huge_count", "ply\nformat ascii 1.0\nelement vertex 99999999999\nend_header\n", "cannot hold"},
-      {"no_xyz", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nelement face 0\n"
+      {"huge_count.ply", "ply\nformat ascii 1.0\nelement vertex 99999999999\nend_header\n", "cannot hold"},
+      {"no_xyz.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nelement face 0\n"
                  "property list uchar int vertex_indices\nend_header\n0\n", "no x, y and z"},
-      {"truncated", good.substr(0, good.size() - 3), "truncated or malformed: element 'face' 3"},
-      {"huge_list", huge_list, "the length of list 'vertex_indices'"},
-      {"negative", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+      {"truncated.ply", good.substr(0, good.size() - 3), "truncated or malformed: element 'face' 3"},
+      {"huge_list.ply", huge_list, "the length of list 'vertex_indices'"},
+      {"negative.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
                    "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n",
        "has a corner that is not a vertex index"},
-      {"word_for_number", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n"
+      {"word_for_number.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n"
                          "element face 0\nproperty list uchar int vertex_indices\nend_header\n0 zero 0\n",
        "element 'vertex' 0, property 'y'"},
-  };
-  for (const Case& c : cases) {
-    const std::string path = dir.write(c.name + ".ply", c.contents);
-    const std::string message = load_error(path);
-    EXPECT_NE(message.find(c.expected), std::string::npos) << c.name << ": got \"" << message << "\"";
-    EXPECT_EQ(message.rfind(path, 0), 0u) << c.name;
-    EXPECT_EQ(message.find('\n'), std::string::npos) << c.name;
-  }
+  });
 }
 
 TEST(MeshPreparation, RejectsWhatCannotBeUsedWithOneClearLine) {
   Temporary_directory dir;
   const std::string tetra = "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
-  struct Case {
-    std::string name, contents, expected;
-  };
-  const std::vector<Case> cases = {
+  expect_refused_with_one_line(dir, {
       {"empty.off", "", "the file is empty"},
       {"text.off", "this is not a mesh\n", "not a"},
       {"truncated.off", tetra.substr(0, tetra.size() - 20), "truncated"},
@@ -458,15 +462,7 @@ TEST(MeshPreparation, RejectsWhatCannotBeUsedWithOneClearLine) {
       {"huge_counts.off", "OFF\n2000000000 1 0\n0 0 0\n", "do not fit a file of"},
       {"short_colours.off", "COFF\n4 55 0\n0 0 0 1 1 1 1\n1 0 0 1 1 1 1\n0 1 0 1 1 1 1\n0 0 1 1 1 1 1\n3 0 1 2\n",
        "truncated: the file ends at face 1"},
-  };
-  for (const Case& c : cases) {
-    const std::string path = dir.write(c.name, c.contents);
-    const std::string message = load_error(path);
-    EXPECT_NE(message.find(c.expected), std::string::npos)
-        << c.name << ": got \"" << message << "\"";
-    EXPECT_EQ(message.rfind(path, 0), 0u) << c.name << ": message must start with the path";
-    EXPECT_EQ(message.find('\n'), std::string::npos) << c.name;
-  }
+  });
   EXPECT_NE(load_error(dir.file("missing.off")).find("no such file"), std::string::npos);
   EXPECT_NE(load_error(dir.path().string()).find("is a directory"), std::string::npos);
 }
