@@ -13,15 +13,19 @@
 #include <plushseg/developability.h>
 #include <plushseg/internal/cheapest_path.h>
 #include <plushseg/internal/graph_search.h>
+#include <plushseg/internal/parallel.h>
 #include <plushseg/patches.h>
 #include <plushseg/progress.h>
 
 #include <algorithm>
+#include <cmath>
 #include <deque>
+#include <exception>
 #include <limits>
 #include <numeric>
 #include <queue>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace plushseg {
@@ -35,6 +39,15 @@ struct Local_seam_options {
   /// An isoline cut is smoothed onto the cheapest path under W within this many face rings of
   /// it (internal::smooth_cut()); 0 keeps the zigzag of the snapped isoline.
   std::size_t smoothing_rings = 2;
+  /// Patches of at least this many faces are never split by a chord that nicks off less than
+  /// min_part_fraction of them: on large patches such chords take slivers off one after
+  /// another, each followed by another test of nearly the whole patch (the local seams' time
+  /// grew as n³ beyond 20k vertices). Smaller patches keep the nearest chord, after which
+  /// seam removal ends with fewer pieces (measured on the bundled models).
+  std::size_t even_chord_faces = 2000;
+  /// Worker threads testing and splitting the patches of one round (0: all available).
+  /// Results do not depend on it.
+  std::size_t threads = 0;
 };
 
 /// A patch that passed, with its flattening: uv per wedge, and per face the wedges of its
@@ -325,11 +338,34 @@ std::pair<std::vector<Edge_index>, const char*> split_patch(const Patch_view& vi
   }
 
   // 2. A chord through the most distorted face: two disjoint paths from one of its interior
-  //    wedges to the boundary.
+  //    wedges to the boundary. On a patch of even_chord_faces or more, a chord that nicks only
+  //    a few faces off (less than min_part_fraction) is tried again with its second path
+  //    ending far along the boundary from the first (a quarter of the loop's length either
+  //    way).
   if (nf >= 2) {
     std::vector<char> on_boundary(view.number_of_wedges(), 0);
-    for (const auto& loop : view.boundary_loops())
-      for (Halfedge_index h : loop) on_boundary[view.wedge_at_source(h)] = 1;
+    std::vector<int> loop_of(view.number_of_wedges(), -1);
+    std::vector<double> position(view.number_of_wedges(), 0.0);  // arc length along the loop
+    std::vector<double> loop_length;
+    for (const auto& loop : view.boundary_loops()) {
+      double length = 0;
+      for (Halfedge_index h : loop) {
+        const int w = view.wedge_at_source(h);
+        if (!on_boundary[w]) {
+          on_boundary[w] = 1;
+          loop_of[w] = static_cast<int>(loop_length.size());
+          position[w] = length;
+        }
+        const Surface_mesh& m = view.mesh();
+        length += std::sqrt(CGAL::squared_distance(m.point(m.source(h)), m.point(m.target(h))));
+      }
+      loop_length.push_back(length);
+    }
+    auto far_along = [&](int from, int w) {
+      if (loop_of[w] != loop_of[from]) return true;
+      const double l = loop_length[loop_of[w]], gap = std::abs(position[w] - position[from]);
+      return std::min(gap, l - gap) >= 0.25 * l;
+    };
     const internal::Adjacency graph = internal::wedge_graph(view, weights);
     // Start from the most distorted faces; without a flattening (the bound rejected the
     // patch), from the faces farthest from the boundary, which split it most evenly.
@@ -348,18 +384,33 @@ std::pair<std::vector<Edge_index>, const char*> split_patch(const Patch_view& vi
     std::vector<int> order(nf);
     std::iota(order.begin(), order.end(), 0);
     std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return priority[a] > priority[b]; });
+    // The smaller part's face count once `cut` is cut (0 if the patch stays in one piece).
+    auto smaller_part = [&](const std::vector<Edge_index>& cut) {
+      std::vector<char> is_cut(view.mesh().number_of_edges(), 0);
+      for (Edge_index e : cut) is_cut[e] = 1;
+      internal::Union_find parts(static_cast<std::size_t>(nf));
+      for (const auto& e : view.interior_edges())
+        if (!is_cut[e.edge]) parts.unite(static_cast<std::size_t>(e.face_a), static_cast<std::size_t>(e.face_b));
+      std::vector<int> size(nf, 0);
+      for (int f = 0; f < nf; ++f) ++size[parts.find(static_cast<std::size_t>(f))];
+      const int first = size[parts.find(0)];
+      return first == nf ? 0 : std::min(first, nf - first);
+    };
+    const int wanted_part = std::max(1, static_cast<int>(options.min_part_fraction * nf));
+    std::vector<Edge_index> best_chord;
+    int best_part = 0;
     for (int attempt = 0; attempt < std::min(nf, 8); ++attempt) {
       int start = -1;
       for (int k = 0; k < 3 && start < 0; ++k)
         if (!on_boundary[view.wedges(order[attempt])[k]]) start = view.wedges(order[attempt])[k];
       if (start < 0) continue;
-      // The nearest boundary wedge not forbidden, through interior wedges not forbidden.
-      auto to_boundary = [&](const std::vector<char>& forbidden, std::vector<int>& wedges) {
+      // The nearest boundary wedge that `target` accepts, through interior wedges not forbidden.
+      auto to_boundary = [&](const std::vector<char>& forbidden, std::vector<int>& wedges, auto target) {
         int end = -1;
         const internal::Search_tree t = internal::shortest_paths(
             graph, {start}, [&](int v) { return !on_boundary[v]; },
             [&](int v) {
-              if (on_boundary[v] && !forbidden[v]) end = v;
+              if (on_boundary[v] && !forbidden[v] && target(v)) end = v;
               return end >= 0;
             },
             [&](const internal::Arc& arc) { return !forbidden[arc.to]; });
@@ -369,16 +420,32 @@ std::pair<std::vector<Edge_index>, const char*> split_patch(const Patch_view& vi
       };
       std::vector<char> forbidden(view.number_of_wedges(), 0);
       std::vector<int> first_wedges, second_wedges;
-      const std::vector<int> path1 = to_boundary(forbidden, first_wedges);
+      const std::vector<int> path1 = to_boundary(forbidden, first_wedges, [](int) { return true; });
       if (path1.empty()) continue;
+      const int first_end = first_wedges.front();
       for (int w : first_wedges) forbidden[w] = 1;  // the second path leaves `start` elsewhere
-      const std::vector<int> path2 = to_boundary(forbidden, second_wedges);
-      if (path2.empty()) continue;
-      std::vector<Edge_index> cut;
-      internal::add_interior_arcs(path1, cut);
-      internal::add_interior_arcs(path2, cut);
-      if (!cut.empty()) return {cut, "chord"};
+      // The nearest way back to the boundary first; if that only nicks a few faces off, one
+      // that ends far along the boundary from the first.
+      const int tries = nf >= static_cast<int>(options.even_chord_faces) ? 2 : 1;
+      for (int far = 0; far < tries; ++far) {
+        second_wedges.clear();
+        const std::vector<int> path2 =
+            far ? to_boundary(forbidden, second_wedges, [&](int w) { return far_along(first_end, w); })
+                : to_boundary(forbidden, second_wedges, [](int) { return true; });
+        if (path2.empty()) continue;
+        std::vector<Edge_index> cut;
+        internal::add_interior_arcs(path1, cut);
+        internal::add_interior_arcs(path2, cut);
+        if (cut.empty()) continue;
+        const int part = smaller_part(cut);
+        if (part >= wanted_part || tries == 1) return {cut, "chord"};
+        if (part > best_part) {
+          best_part = part;
+          best_chord = std::move(cut);
+        }
+      }
     }
+    if (!best_chord.empty()) return {best_chord, "chord"};
     // A patch whose wedges all lie on its boundary: one interior edge is a chord.
     if (!view.interior_edges().empty()) {
       const auto& e = view.interior_edges()[view.interior_edges().size() / 2];
@@ -447,51 +514,120 @@ inline Flattened_patch make_flattened_patch(const Patch_view& view, std::vector<
 /// The loop of generate_local_seams() on the given face sets (each a union of components of
 /// the mesh cut along `seams`): each is made a disc, tested, and split until its parts pass.
 /// Adds the passing pieces, and the counts, to `result`. `total_faces` scales the progress.
+///
+/// The patches are decided one after the other from a queue, but tested and split ahead of
+/// their turn, several at once: a test depends on the seams at the patch's vertices (where
+/// its boundary has junctions), so a result computed ahead is used only if no cut applied
+/// since touched one of those vertices, and is computed again otherwise. The seams are
+/// therefore those of the one-at-a-time loop, whatever the number of threads.
 template <class Tester, class EdgeWeightMap>
 void develop_patches(const Surface_mesh& mesh, Seam_edge_map seams, Seam_vertex_map seam_vertices,
                      EdgeWeightMap weights, const Tester& tester, const Local_seam_options& options,
                      std::deque<std::vector<Face_index>> queue, Local_seam_result& result,
                      const Progress_callback& progress = {}, double total_faces = 0) {
   PLUSHSEG_REQUIRE_DEVELOPABILITY_TESTER(Tester);
+  struct Outcome {
+    bool computed = false, passes = false, rejected_by_bound = false;
+    std::size_t stamp = 0;           // the clock when it was computed
+    Flattened_patch piece;           // when it passes
+    std::vector<Edge_index> cut;     // when it fails: the split
+    const char* kind = "";
+    std::exception_ptr error;
+  };
+  std::deque<Outcome> ahead(queue.size());  // ahead[i] belongs to queue[i]
+  std::vector<std::size_t> touched_at(mesh.number_of_vertices(), 0);
+  std::size_t clock = 0;
+  auto touch = [&](Edge_index e) {
+    touched_at[mesh.vertex(e, 0)] = touched_at[mesh.vertex(e, 1)] = clock;
+  };
+  auto still_valid = [&](const Outcome& o, const std::vector<Face_index>& faces) {
+    if (!o.computed) return false;
+    for (Face_index f : faces)
+      for (Vertex_index v : mesh.vertices_around_face(mesh.halfedge(f)))
+        if (touched_at[v] > o.stamp) return false;
+    return true;
+  };
+  // Tests, and splits if it fails, a patch that is a disc; leaves `o` not computed otherwise.
+  auto compute = [&](const std::vector<Face_index>& faces, Outcome& o) {
+    o = Outcome();
+    o.stamp = clock;
+    try {
+      const Patch_view view(mesh, seams, seam_vertices, faces);
+      if (!view.is_disc()) return;
+      o.computed = true;
+      Developability_result test = tester(view, options.test);
+      o.rejected_by_bound = test.rejected_by_bound;
+      o.passes = test.passes;
+      if (test.passes) {
+        o.piece = make_flattened_patch(view, faces, std::move(test));
+      } else if (faces.size() < 2) {
+        throw Solver_error("a single triangle failed the developability test (" + test.message + ")");
+      } else {
+        std::tie(o.cut, o.kind) = split_patch(view, test, weights, options);
+      }
+    } catch (...) {
+      o.computed = true;
+      o.error = std::current_exception();
+    }
+  };
+  // How many patches are tested at once: one per thread, twice over to balance their sizes;
+  // one thread tests only the patch whose turn it is.
+  const std::size_t workers = options.threads == 0 ? internal::worker_count() : options.threads;
+  const std::size_t lookahead = workers <= 1 ? 1 : 2 * workers;
   double done_faces = 0;
   while (!queue.empty()) {
+    if (!still_valid(ahead.front(), queue.front())) {
+      std::vector<std::size_t> batch;
+      for (std::size_t i = 0; i < queue.size() && batch.size() < lookahead; ++i)
+        if (i == 0 || !still_valid(ahead[i], queue[i])) batch.push_back(i);
+      internal::parallel_for_index(batch.size(), options.threads,
+                                   [&](std::size_t k) { compute(queue[batch[k]], ahead[batch[k]]); });
+    }
     std::vector<Face_index> faces = std::move(queue.front());
+    Outcome o = std::move(ahead.front());
     queue.pop_front();
-    result.disc_cut_edges += cut_to_disc(mesh, seams, seam_vertices, weights, faces);
-    const Patch_view view(mesh, seams, seam_vertices, faces);
-    Developability_result test = tester(view, options.test);
+    ahead.pop_front();
+    if (!o.computed) {  // not a disc: cut it to one first, then test
+      ++clock;
+      const std::size_t before = result.disc_cut_edges;
+      result.disc_cut_edges += cut_to_disc(mesh, seams, seam_vertices, weights, faces);
+      if (result.disc_cut_edges != before)
+        for (Face_index f : faces)
+          for (Halfedge_index h : mesh.halfedges_around_face(mesh.halfedge(f)))
+            if (seams[mesh.edge(h)]) touch(mesh.edge(h));
+      compute(faces, o);
+    }
+    if (o.error) std::rethrow_exception(o.error);
     ++result.tests;
-    if (test.rejected_by_bound) ++result.rejected_by_bound;
-    if (test.passes) {
-      result.patches.push_back(make_flattened_patch(view, faces, std::move(test)));
+    if (o.rejected_by_bound) ++result.rejected_by_bound;
+    if (o.passes) {
+      result.patches.push_back(std::move(o.piece));
       done_faces += static_cast<double>(faces.size());
       if (total_faces > 0) internal::report_progress(progress, "local seams", done_faces / total_faces);
       continue;
     }
-    if (faces.size() < 2)
-      throw Solver_error("a single triangle failed the developability test (" + test.message + ")");
-    // Split, then queue both parts (they are tested, and made discs, in turn).
-    const auto [cut, kind] = split_patch(view, test, weights, options);
-    const std::string k = kind;
-    if (k == "isoline") ++result.isoline_splits;
-    else if (k == "chord") ++result.chord_splits;
+    const std::string kind = o.kind;
+    if (kind == "isoline") ++result.isoline_splits;
+    else if (kind == "chord") ++result.chord_splits;
     else ++result.halving_splits;
-    for (Edge_index e : cut) {
+    ++clock;
+    for (Edge_index e : o.cut) {
       if (!seams[e]) ++result.local_seam_edges;
       set_seam(mesh, seams, seam_vertices, e, true);
+      touch(e);
     }
-    // The parts: components of the patch across what is not a seam now.
-    std::vector<char> all(view.number_of_faces(), 1);
+    // The parts: components of the patch across what is not a seam now; they are tested,
+    // and made discs, in turn.
     const Patch_view cut_view(mesh, seams, seam_vertices, faces);
-    const auto parts = internal::components_within(cut_view, all);
+    const auto parts = internal::components_within(cut_view, std::vector<char>(faces.size(), 1));
     if (parts.size() < 2)
-      throw Solver_error("splitting a patch of " + std::to_string(faces.size()) +
-                         " faces left it in one piece");
+      throw Solver_error("splitting a patch of " + std::to_string(faces.size()) + " faces left it in one piece");
     for (const auto& part : parts) {
       std::vector<Face_index> part_faces;
       for (int f : part) part_faces.push_back(faces[f]);
       std::sort(part_faces.begin(), part_faces.end());
       queue.push_back(std::move(part_faces));
+      ahead.emplace_back();
     }
   }
 }
