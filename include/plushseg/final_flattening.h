@@ -14,6 +14,7 @@
 
 #include <plushseg/developability.h>
 #include <plushseg/flattening.h>
+#include <plushseg/internal/parallel.h>
 #include <plushseg/local_seams.h>
 #include <plushseg/patch_view.h>
 #include <plushseg/seam_graph.h>
@@ -41,6 +42,8 @@ struct Final_flattening_options {
   Local_seam_options local;
   /// absorb_small_final_pieces(): pieces with fewer faces are merged into a neighbour.
   std::size_t small_piece_faces = 10;
+  /// Worker threads, one piece each (0: all available). Results do not depend on it.
+  std::size_t threads = 0;
 };
 
 struct Final_flattening_result {
@@ -104,7 +107,10 @@ inline Final_flattening_result equalize_seam_lengths(const Surface_mesh& mesh, S
   Final_flattening_result result;
   const std::vector<double> before = internal::boundary_lengths(mesh, seams, seam_vertices, pieces);
   result.worst_mismatch_before = internal::worst_seam_mismatch(mesh, seams, before);
-  for (std::size_t k = 0; k < pieces.size(); ++k) {
+  // Each piece on its own: the pieces only read the seams, and each writes its own slot.
+  enum class Outcome : char { equalised, kept };
+  std::vector<Outcome> outcome(pieces.size(), Outcome::kept);
+  internal::parallel_for_index(pieces.size(), options.threads, [&](std::size_t k) {
     Flattened_patch& p = pieces[k];
     const Patch_view view(mesh, seams, seam_vertices, p.faces);
     const Patch_geometry g(view);
@@ -123,24 +129,20 @@ inline Final_flattening_result equalize_seam_lengths(const Surface_mesh& mesh, S
     if (flat.ok && check.passes && run_error(check.uv) <= run_error(p.uv)) {
       p.uv = std::move(check.uv);
       p.delta = check.delta;
-      ++result.equalised_pieces;
-      continue;
+      outcome[k] = Outcome::equalised;
+      return;
     }
-    // The layout it has may already be close enough.
-    if (run_error(p.uv) <= options.max_mismatch / 2) {
-      ++result.kept_pieces;
-      continue;
+    // The layout it has may already be close enough; otherwise the failed attempt is kept
+    // for split_patch().
+    if (run_error(p.uv) <= options.max_mismatch / 2 || !failed) return;
+    if (!flat.ok) {  // no field from the attempt: use the piece's own
+      check = Developability_result();
+      check.uv = p.uv;
+      measure_flattening(view, g, options.test, check);
     }
-    ++result.kept_pieces;
-    if (failed) {
-      if (!flat.ok) {  // no field from the attempt: use the piece's own
-        check = Developability_result();
-        check.uv = p.uv;
-        measure_flattening(view, g, options.test, check);
-      }
-      (*failed)[k] = std::move(check);
-    }
-  }
+    (*failed)[k] = std::move(check);
+  });
+  for (Outcome o : outcome) ++(o == Outcome::equalised ? result.equalised_pieces : result.kept_pieces);
   const std::vector<double> after = internal::boundary_lengths(mesh, seams, seam_vertices, pieces);
   result.worst_mismatch_after = internal::worst_seam_mismatch(mesh, seams, after);
   for (const Flattened_patch& p : pieces) result.worst_delta = std::max(result.worst_delta, p.delta);
@@ -261,6 +263,7 @@ std::size_t absorb_small_final_pieces(const Surface_mesh& mesh, Seam_edge_map se
   Seam_removal_options removal;
   removal.test = options.test;
   removal.small_piece_faces = options.small_piece_faces;
+  removal.threads = options.threads;
   Removal_state<Tester> state(mesh, seams, seam_vertices, hard, weights, std::move(pieces), tester, removal);
   Seam_removal_result merged;
   internal::absorb_small_pieces(state, Mean_unnaturalness{}, removal, merged);

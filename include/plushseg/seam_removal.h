@@ -398,7 +398,12 @@ namespace internal {
 // merge (in their current versions), so that the pass does not test that again.
 template <class Tester, class Importance, class Settled>
 void greedy_pass(Removal_state<Tester>& state, const Importance& importance,
-                 Seam_removal_result& result, const Settled& settled) {
+                 Seam_removal_result& result, const Settled& settled, std::size_t threads = 1) {
+  // Segments are evaluated a few at a time, in parallel, in the order the one-at-a-time pass
+  // would take them; the first that passes is applied and the evaluations after it are
+  // dropped, so the result and the counts do not depend on the number of threads.
+  const std::size_t batch_size =
+      2 * std::max<std::size_t>(1, threads == 0 ? worker_count() : threads);
   std::set<std::tuple<std::size_t, std::size_t, std::size_t, std::size_t>> failed;
   for (;;) {
     std::vector<Removal_segment> segments = state.segments(importance);
@@ -407,24 +412,37 @@ void greedy_pass(Removal_state<Tester>& state, const Importance& importance,
     std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
       return segments[x].importance < segments[y].importance;
     });
-    bool removed = false;
+    auto key_of = [&](const Removal_segment& s) {
+      return std::make_tuple(static_cast<std::size_t>(s.edges.front()), s.edges.size(),
+                             state.version(s.piece_a), state.version(s.piece_b));
+    };
+    std::vector<std::size_t> open;
     for (std::size_t i : order) {
-      Removal_segment& s = segments[i];
-      if (s.hard) continue;
-      const auto key = std::make_tuple(static_cast<std::size_t>(s.edges.front()), s.edges.size(),
-                                       state.version(s.piece_a), state.version(s.piece_b));
-      if (failed.count(key) || (s.piece_a != s.piece_b && settled(s.piece_a, s.piece_b))) continue;
-      Removal_evaluation ev = state.evaluate(s.edges, s.piece_a, s.piece_b);
-      ++result.tests;
-      if (ev.early_reject) ++result.rejected_early;
-      if (!ev.passes) {
-        failed.insert(key);
-        continue;
+      const Removal_segment& s = segments[i];
+      if (s.hard || failed.count(key_of(s)) || (s.piece_a != s.piece_b && settled(s.piece_a, s.piece_b))) continue;
+      open.push_back(i);
+    }
+    bool removed = false;
+    for (std::size_t next = 0; next < open.size() && !removed; next += batch_size) {
+      const std::size_t count = std::min(batch_size, open.size() - next);
+      std::vector<Removal_evaluation> evaluations(count);
+      parallel_for_index(count, threads, [&](std::size_t k) {
+        const Removal_segment& s = segments[open[next + k]];
+        evaluations[k] = state.evaluate(s.edges, s.piece_a, s.piece_b);
+      });
+      for (std::size_t k = 0; k < count; ++k) {
+        Removal_segment& s = segments[open[next + k]];
+        ++result.tests;
+        if (evaluations[k].early_reject) ++result.rejected_early;
+        if (!evaluations[k].passes) {
+          failed.insert(key_of(s));
+          continue;
+        }
+        state.apply(s.edges, s.piece_a, s.piece_b, std::move(evaluations[k]));
+        ++result.removed_segments;
+        removed = true;
+        break;
       }
-      state.apply(s.edges, s.piece_a, s.piece_b, std::move(ev));
-      ++result.removed_segments;
-      removed = true;
-      break;
     }
     if (!removed) return;
   }
@@ -447,12 +465,21 @@ void absorb_small_pieces(Removal_state<Tester>& state, const Importance& importa
         if (s.piece_a == p) shared[s.piece_b].insert(shared[s.piece_b].end(), s.edges.begin(), s.edges.end());
         if (s.piece_b == p) shared[s.piece_a].insert(shared[s.piece_a].end(), s.edges.begin(), s.edges.end());
       }
+      // Pairs that failed during removal are tried again, from a cold start too: a tiny
+      // piece left on the sheet is worse than one more flattening. The neighbours are
+      // evaluated side by side and decided in order.
+      std::vector<std::pair<int, const std::vector<Edge_index>*>> neighbours;
+      for (const auto& [q, edges] : shared) neighbours.emplace_back(q, &edges);
+      std::vector<Removal_evaluation> evaluations(neighbours.size());
+      parallel_for_index(neighbours.size(), options.threads, [&](std::size_t k) {
+        const int q = neighbours[k].first;
+        evaluations[k] = state.evaluate(*neighbours[k].second, std::min(p, q), std::max(p, q), true);
+      });
       int best = -1;
       Removal_evaluation best_ev;
-      for (auto& [q, edges] : shared) {
-        // Pairs that failed during removal are tried again, from a cold start too: a tiny
-        // piece left on the sheet is worse than one more flattening.
-        Removal_evaluation ev = state.evaluate(edges, std::min(p, q), std::max(p, q), true);
+      for (std::size_t k = 0; k < neighbours.size(); ++k) {
+        const int q = neighbours[k].first;
+        Removal_evaluation& ev = evaluations[k];
         ++result.tests;
         if (!ev.passes) state.remember_failed_pair(p, q);
         if (ev.passes && (best < 0 || ev.delta < best_ev.delta)) {
@@ -476,8 +503,8 @@ struct Greedy_removal {
   static constexpr const char* name = "greedy";
   template <class Tester, class Importance>
   void operator()(Removal_state<Tester>& state, const Importance& importance,
-                  const Seam_removal_options&, Seam_removal_result& result) const {
-    internal::greedy_pass(state, importance, result, [](int, int) { return false; });
+                  const Seam_removal_options& options, Seam_removal_result& result) const {
+    internal::greedy_pass(state, importance, result, [](int, int) { return false; }, options.threads);
   }
 };
 
@@ -624,7 +651,7 @@ struct Smallest_first_removal {
     }
     // Seam by seam: a pair that failed as a whole may still lose one seam (measured: two to
     // five more removals per mesh).
-    internal::greedy_pass(state, importance, result, [](int, int) { return false; });
+    internal::greedy_pass(state, importance, result, [](int, int) { return false; }, options.threads);
   }
 };
 

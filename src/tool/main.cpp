@@ -325,6 +325,7 @@ int run(Command_line& cl) {
     cl.developable.tester = cl.tester == "arap" ? plushseg::Tester_kind::arap : plushseg::Tester_kind::lpfb;
     cl.developable.local.test.measure = cl.measure == "expansion" ? plushseg::Area_measure::expansion
                                                                   : plushseg::Area_measure::absolute;
+    cl.developable.local.threads = cl.structural.threads;
     developable = plushseg::generate_developable_patches(segmented, seams, cl.developable, progress);
     if (removal) {
       cl.removal.strategy = cl.strategy == "greedy" ? plushseg::Strategy_kind::greedy
@@ -383,6 +384,7 @@ int run(Command_line& cl) {
     if (removal) straightened = plushseg::straighten_piece_seams(prepared, seams, pieces, cl.developable);
     plushseg::Final_flattening_options final_options;
     if (!removal) final_options.small_piece_faces = 0;  // local seams' pieces as they are, sewable
+    final_options.threads = cl.structural.threads;
     finalized = plushseg::finalize_flattening(prepared, seams, pieces, cl.developable, final_options);
     patches = pieces.size();
   }
