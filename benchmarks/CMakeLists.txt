@@ -35,12 +35,15 @@ if(BUILD_TESTING)
 endif()
 
 # The paper's Table 1, rerun (README, "Benchmarks"): median of five runs per bundled model.
+# It and the scaling series have no tests and take a few CPU minutes to compile, so they are
+# built on request (`cmake --build --preset release --target paper_table scaling_series`),
+# which keeps CI's clean build shorter.
 find_package(CLI11 2.1 REQUIRED)
-add_executable(paper_table paper_table.cpp)
+add_executable(paper_table EXCLUDE_FROM_ALL paper_table.cpp)
 target_link_libraries(paper_table PRIVATE plushseg_instances CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(paper_table PRIVATE PLUSHSEG_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
 # The scaling series (README, "Benchmarks"): one model remeshed from 2k to 200k vertices.
-add_executable(scaling_series scaling_series.cpp)
+add_executable(scaling_series EXCLUDE_FROM_ALL scaling_series.cpp)
 target_link_libraries(scaling_series PRIVATE plushseg_instances CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(scaling_series PRIVATE PLUSHSEG_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -39,12 +39,14 @@ struct Local_seam_options {
   /// An isoline cut is smoothed onto the cheapest path under W within this many face rings of
   /// it (internal::smooth_cut()); 0 keeps the zigzag of the snapped isoline.
   std::size_t smoothing_rings = 2;
-  /// Patches of at least this many faces are never split by a chord that nicks off less than
-  /// min_part_fraction of them: on large patches such chords take slivers off one after
-  /// another, each followed by another test of nearly the whole patch (the local seams' time
-  /// grew as n³ beyond 20k vertices). Smaller patches keep the nearest chord, after which
-  /// seam removal ends with fewer pieces (measured on the bundled models).
-  std::size_t even_chord_faces = 2000;
+  /// Patches of at least this many faces are not split by a chord that nicks off less than
+  /// min_part_fraction of them while a chord ending far along the boundary would not: on large
+  /// patches such chords take slivers off one after another, each followed by another test of
+  /// nearly the whole patch (local seams grew as n³ beyond 20k vertices). Smaller patches keep
+  /// the nearest chord. Measured on the seven bundled toys, pieces after removal in total:
+  /// 529 with 100, 499 with 300, 498–500 with 600 to 2000; local seams on Triceratops take
+  /// 0.20 s with 300 and 0.29 s with 2000.
+  std::size_t even_chord_faces = 300;
   /// Worker threads testing and splitting the patches of one round (0: all available).
   /// Results do not depend on it.
   std::size_t threads = 0;
