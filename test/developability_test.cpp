@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace plushseg;
@@ -351,6 +352,45 @@ TEST(LocalSeams, ASnappedZigzagCutIsSmoothedOntoTheStraightRow) {
     for (int k = 0; k < 2; ++k) EXPECT_EQ(f.mesh.point(f.mesh.vertex(e, k)).y(), 4.0);
   // With no room (0 rings) it stays as it was.
   EXPECT_EQ(internal::smooth_cut(f.view(), zigzag, f.weight, 0).size(), zigzag.size());
+}
+
+// The smaller part's share of the faces once `cut` is cut.
+double smaller_share(const Patch_view& view, const std::vector<Edge_index>& cut) {
+  const std::size_t n = view.number_of_faces();
+  internal::Union_find parts(n);
+  for (const auto& e : view.interior_edges())
+    if (std::find(cut.begin(), cut.end(), e.edge) == cut.end())
+      parts.unite(static_cast<std::size_t>(e.face_a), static_cast<std::size_t>(e.face_b));
+  std::size_t first = 0;
+  for (std::size_t f = 0; f < n; ++f) first += parts.find(f) == parts.find(0);
+  return static_cast<double>(std::min(first, n - first)) / static_cast<double>(n);
+}
+
+TEST(LocalSeams, ALargePatchIsCutByAChordThatDividesIt) {
+  // A flat disc of 1104 faces, distorted only at one face on its boundary: no isoline splits
+  // it usefully, so a chord through that face does.
+  Patch_fixture f(test::polar_patch(12, 48, [](double s, double t) {
+    return Point_3(s * std::cos(t), s * std::sin(t), 0);
+  }));
+  const Patch_view view = f.view();
+  ASSERT_EQ(view.number_of_faces(), 1104u);
+  Developability_result field;
+  field.face_area_change.assign(view.number_of_faces(), 0.0);
+  for (std::size_t face = 0; face < view.number_of_faces(); ++face)
+    if (view.is_boundary(face, 0) || view.is_boundary(face, 1) || view.is_boundary(face, 2)) {
+      field.face_area_change[face] = 0.5;
+      break;
+    }
+  Local_seam_options options;
+  const auto [cut, kind] = split_patch(view, field, f.weight, options);
+  EXPECT_STREQ(kind, "chord");
+  EXPECT_GE(smaller_share(view, cut), options.min_part_fraction);
+  // The nearest chord leaves the boundary and comes straight back: a sliver, after which the
+  // rest, nearly the whole patch, would be tested again.
+  options.even_chord_faces = 100000;
+  const auto [nearest, nearest_kind] = split_patch(view, field, f.weight, options);
+  EXPECT_STREQ(nearest_kind, "chord");
+  EXPECT_LT(smaller_share(view, nearest), 0.01);
 }
 
 TEST(SeamStraightening, PiecesStayAPassingPartitionAndSeamsGetCheaper) {
