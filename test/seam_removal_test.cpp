@@ -100,6 +100,100 @@ TEST(SeamRemoval, RemovalNeverBreaksTheTesterOnADataMesh) {
   expect_valid_pieces(r);
   EXPECT_LT(r.removal.pieces.size(), r.local_pieces / 3);
   EXPECT_GT(r.removal.removed_segments, 0u);
+  // Merges containing one that clearly failed are refused without a flattening.
+  EXPECT_GT(r.removal.rejected_containing_failure, 0u);
+}
+
+// A flat unit square (n × n cells, two triangles each), cut along x = ½ and y = ½ into four
+// quadrant pieces, 0 = (low x, low y), 1 = (high x, low y), 2 = (low x, high y), 3; every
+// piece and every merge flattens exactly.
+struct Quadrants {
+  Surface_mesh mesh;
+  Seam_edge_map seams;
+  Seam_vertex_map seam_vertices;
+  std::vector<int> quadrant;  // per face
+  std::vector<Flattened_patch> pieces;
+
+  explicit Quadrants(int n) {
+    std::vector<Vertex_index> v;
+    for (int j = 0; j <= n; ++j)
+      for (int i = 0; i <= n; ++i) v.push_back(mesh.add_vertex(Point_3(double(i) / n, double(j) / n, 0)));
+    auto at = [&](int i, int j) { return v[j * (n + 1) + i]; };
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const int q = (2 * i >= n) + 2 * (2 * j >= n);
+        mesh.add_face(at(i, j), at(i + 1, j), at(i + 1, j + 1));
+        mesh.add_face(at(i, j), at(i + 1, j + 1), at(i, j + 1));
+        quadrant.push_back(q);
+        quadrant.push_back(q);
+      }
+    seams = mesh.add_property_map<Edge_index, bool>("e:seam", false).first;
+    seam_vertices = mesh.add_property_map<Vertex_index, bool>("v:seam", false).first;
+    for (Edge_index e : mesh.edges())
+      if (!mesh.is_border(e) && side(e, 0) != side(e, 1)) set_seam(mesh, seams, seam_vertices, e, true);
+    for (int q = 0; q < 4; ++q) {
+      std::vector<Face_index> faces;
+      for (Face_index f : mesh.faces())
+        if (quadrant[f] == q) faces.push_back(f);
+      const Patch_view view(mesh, seams, seam_vertices, faces);
+      Developability_result r = Arap_tester{}(view, {});
+      EXPECT_TRUE(r.passes);
+      pieces.push_back(make_flattened_patch(view, faces, std::move(r)));
+    }
+  }
+  int side(Edge_index e, int k) const { return quadrant[mesh.face(mesh.halfedge(e, k))]; }
+  // The seam edges between quadrants p and q, sorted.
+  std::vector<Edge_index> shared(int p, int q) const {
+    std::vector<Edge_index> out;
+    for (Edge_index e : mesh.edges())
+      if (seams[e] && std::minmax(side(e, 0), side(e, 1)) == std::minmax(p, q)) out.push_back(e);
+    return out;
+  }
+};
+
+TEST(SeamRemoval, AMergeContainingAClearFailureIsRefusedUntested) {
+  Quadrants grid(8);
+  const auto hard = grid.mesh.add_property_map<Edge_index, bool>("e:hard_seam", false).first;
+  const auto weights = grid.mesh.add_property_map<Edge_index, double>("e:weight", 1.0).first;
+  const Arap_tester tester;
+  const Seam_removal_options options;  // h = 0.05, margin 2
+  Removal_state<Arap_tester> state(grid.mesh, grid.seams, grid.seam_vertices, hard, weights, grid.pieces,
+                                   tester, options);
+  const std::vector<Edge_index> zero_one = grid.shared(0, 1);
+  ASSERT_GT(zero_one.size(), 1u);
+  const Removal_evaluation early = state.evaluate(zero_one, 0, 1);
+  EXPECT_TRUE(early.passes);
+
+  Removal_evaluation near_miss;  // within the margin: left open
+  near_miss.delta = 1.5 * options.test.threshold;
+  state.learn_failure(zero_one, 0, 1, near_miss);
+  EXPECT_EQ(state.failures_known(), 0u);
+  Removal_evaluation clear_failure;  // as if 0 and 1 could not merge
+  clear_failure.delta = 3 * options.test.threshold;
+  state.learn_failure(zero_one, 0, 1, clear_failure);
+  EXPECT_EQ(state.failures_known(), 1u);
+
+  EXPECT_TRUE(state.contains_failed_piece(zero_one, 0, 1));
+  EXPECT_FALSE(state.still_valid(early, zero_one, 0, 1));  // evaluated before it was learnt
+  // Keeping one of the seams the failure had removed: a more cut piece, still open.
+  const std::vector<Edge_index> most(zero_one.begin() + 1, zero_one.end());
+  EXPECT_FALSE(state.contains_failed_piece(most, 0, 1));
+  EXPECT_FALSE(state.contains_failed_piece(grid.shared(0, 2), 0, 2));
+
+  // 0 takes in 2; the merged piece with 1 contains the failed one, so it is refused untested,
+  // unless the caller asks for a last try.
+  Removal_evaluation with_two = state.evaluate(grid.shared(0, 2), 0, 2);
+  ASSERT_TRUE(with_two.passes);
+  state.apply(grid.shared(0, 2), 0, 2, std::move(with_two));
+  EXPECT_TRUE(grid.shared(1, 2).empty());  // 1 and 2 meet at a corner only
+  const Removal_evaluation refused = state.evaluate(zero_one, 0, 1);
+  EXPECT_TRUE(refused.contains_failure);
+  EXPECT_FALSE(refused.passes);
+  EXPECT_TRUE(state.evaluate(zero_one, 0, 1, /*cold_retry=*/true).passes);
+  // With 3, which has none of 1's faces: tested, and it passes.
+  const Removal_evaluation three = state.evaluate(grid.shared(2, 3), 0, 3);
+  EXPECT_FALSE(three.contains_failure);
+  EXPECT_TRUE(three.passes);
 }
 
 TEST(SeamRemoval, HardSeamsSurvive) {
@@ -127,6 +221,7 @@ TEST(SeamRemoval, SameForAnyThreadCountAndNumbering) {
   const Pipeline_run two = run_pipeline(prepare_mesh(soup), Strategy_kind::smallest, 2);
   EXPECT_EQ(pieces_by_input_face(one), pieces_by_input_face(two));
   EXPECT_EQ(one.removal.tests, two.removal.tests);
+  EXPECT_EQ(one.removal.rejected_containing_failure, two.removal.rejected_containing_failure);
   // Faces and vertices renumbered.
   Polygon_soup renumbered = soup;
   const std::size_t nv = soup.points.size(), nf = soup.polygons.size();

@@ -76,6 +76,11 @@ struct Seam_removal_options {
   std::size_t small_piece_faces = 10;
   /// Worker threads for evaluating candidate merges (0: all). Results do not depend on it.
   std::size_t threads = 0;
+  /// A merge that fails with δ above this many times h is remembered, and any later merge
+  /// whose piece contains that one (as much or less cut) is refused without a flattening: a
+  /// flattening of the larger piece, restricted to those faces, would be one of the smaller
+  /// piece. The margin keeps near misses, which another start might pass, open. 0: never.
+  double contained_failure_margin = 2.0;
 };
 
 struct Seam_removal_result {
@@ -85,6 +90,7 @@ struct Seam_removal_result {
   std::size_t hard_segments = 0;
   std::size_t tests = 0;             ///< flattenings run
   std::size_t rejected_early = 0;    ///< merges refused by the bound before any view was built
+  std::size_t rejected_containing_failure = 0;  ///< refused as containing a failed piece, not tested
   std::size_t removed_segments = 0;  ///< removals that passed, in any pass
   std::size_t absorbed_small = 0;    ///< tiny pieces merged at the end
   std::string strategy;
@@ -188,7 +194,9 @@ struct Removal_segment {
 struct Removal_evaluation {
   bool passes = false;
   bool early_reject = false;
+  bool contains_failure = false;  ///< refused as containing a piece known to fail
   double delta = 0;
+  std::size_t failures_known = 0;  ///< Removal_state::failures_known() when it was evaluated
   Flattened_patch piece;  // filled when it passes
 };
 
@@ -252,10 +260,16 @@ class Removal_state {
 
   // The piece formed by removing `edges` (all between pieces a and b, or inside a if a == b).
   /// `cold_retry`: when the warm-started test fails, test once more from the tester's own
-  /// start (it sometimes lands in a better layout; worth it where few merges remain).
+  /// start (it sometimes lands in a better layout; worth it where few merges remain); such a
+  /// last try also ignores the failures learnt (learn_failure()).
   Removal_evaluation evaluate(std::vector<Edge_index> edges, int a, int b, bool cold_retry = false) const {
     Removal_evaluation ev;
     std::sort(edges.begin(), edges.end());
+    ev.failures_known = failures_.size();
+    if (!cold_retry && contains_failed_piece(edges, a, b)) {
+      ev.contains_failure = true;
+      return ev;
+    }
     const Flattened_patch& pa = pieces_[a];
     double removed_length = 0;
     for (Edge_index e : edges) removed_length += edge_length(e);
@@ -317,18 +331,62 @@ class Removal_state {
       for (Face_index f : pieces_[b].faces) face_piece_[f] = a;
       pieces_[b] = Flattened_patch();
       alive_[b] = 0;
+      // A failure is filed under the piece holding its first face.
+      failures_of_piece_[a].insert(failures_of_piece_[a].end(), failures_of_piece_[b].begin(),
+                                   failures_of_piece_[b].end());
+      failures_of_piece_[b].clear();
     }
     pieces_[a] = std::move(ev.piece);
     perimeter_[a] = perimeter_of(pieces_[a]);
     ++version_[a];
   }
 
-  // Pair merges known to fail in the pieces' current versions (both "all shared seams" and
-  // "the longest one" tried), shared by the passes so that none repeats another's work.
-  void remember_failed_pair(int a, int b) {
-    failed_pairs_.insert(pair_key(a, b));
+  /// Remembers a merge that failed clearly (δ above Seam_removal_options::
+  /// contained_failure_margin × h) in the current pieces, so that evaluate() refuses every
+  /// later merge containing it. Strategies call it in the order they decide, so that what is
+  /// refused does not depend on how many evaluations ran ahead.
+  void learn_failure(std::vector<Edge_index> edges, int a, int b, const Removal_evaluation& ev) {
+    const double margin = options_.contained_failure_margin;
+    if (ev.passes || ev.early_reject || ev.contains_failure || !(margin > 0) ||
+        !(ev.delta > margin * options_.test.threshold))
+      return;
+    std::sort(edges.begin(), edges.end());
+    const Face_index none;
+    failures_.push_back({pieces_[a].faces.front(), a != b ? pieces_[b].faces.front() : none, std::move(edges)});
+    failures_of_piece_[a].push_back(failures_.size() - 1);
   }
-  bool known_failed_pair(int a, int b) const { return failed_pairs_.count(pair_key(a, b)) != 0; }
+  std::size_t failures_known() const { return failures_.size(); }
+
+  /// True when the piece formed by removing `edges` (sorted) between a and b contains a piece
+  /// that failed (learn_failure()) and keeps none of the seams that failure had removed: all
+  /// the faces of the failed piece are in a or b, and each edge it removed is gone or in
+  /// `edges`, so the failed piece is at most as cut as before.
+  bool contains_failed_piece(const std::vector<Edge_index>& edges, int a, int b) const {
+    auto inside = [&](Face_index f) { return f == Face_index() || face_piece_[f] == a || face_piece_[f] == b; };
+    for (int p : {a, b}) {
+      for (std::size_t i : failures_of_piece_[p]) {
+        const Failure& fail = failures_[i];
+        if (!inside(fail.face_a) || !inside(fail.face_b)) continue;
+        bool all_gone = true;
+        for (Edge_index e : fail.removed)
+          if (seams_[e] && !std::binary_search(edges.begin(), edges.end(), e)) {
+            all_gone = false;
+            break;
+          }
+        if (all_gone) return true;
+      }
+      if (a == b) break;
+    }
+    return false;
+  }
+
+  /// Whether an evaluation made earlier (ahead of its turn) is what evaluating now would give:
+  /// false when a failure learnt since then refuses that merge.
+  bool still_valid(const Removal_evaluation& ev, std::vector<Edge_index> edges, int a, int b) const {
+    if (ev.contains_failure || ev.failures_known == failures_.size()) return true;
+    std::sort(edges.begin(), edges.end());
+    return !contains_failed_piece(edges, a, b);
+  }
 
   std::size_t version(int p) const { return version_[p]; }
   bool alive(int p) const { return alive_[p] != 0; }
@@ -345,10 +403,10 @@ class Removal_state {
   }
 
  private:
-  std::tuple<int, std::size_t, int, std::size_t> pair_key(int a, int b) const {
-    if (a > b) std::swap(a, b);
-    return {a, version_[a], b, version_[b]};
-  }
+  struct Failure {
+    Face_index face_a, face_b;  // a face of each failed piece (face_b null for a dart)
+    std::vector<Edge_index> removed;  // sorted
+  };
   void add_piece(Flattened_patch&& p) {
     const int id = static_cast<int>(pieces_.size());
     for (Face_index f : p.faces) face_piece_[f] = id;
@@ -356,6 +414,7 @@ class Removal_state {
     pieces_.push_back(std::move(p));
     alive_.push_back(1);
     version_.push_back(0);
+    failures_of_piece_.emplace_back();
   }
   double edge_length(Edge_index e) const {
     return std::sqrt(CGAL::squared_distance(mesh_.point(mesh_.vertex(e, 0)), mesh_.point(mesh_.vertex(e, 1))));
@@ -386,7 +445,8 @@ class Removal_state {
   std::vector<char> alive_;
   std::vector<std::size_t> version_;
   std::vector<int> face_piece_;
-  std::set<std::tuple<int, std::size_t, int, std::size_t>> failed_pairs_;
+  std::vector<Failure> failures_;
+  std::vector<std::vector<std::size_t>> failures_of_piece_;  // indices in failures_
 };
 
 namespace internal {
@@ -432,9 +492,16 @@ void greedy_pass(Removal_state<Tester>& state, const Importance& importance,
       });
       for (std::size_t k = 0; k < count; ++k) {
         Removal_segment& s = segments[open[next + k]];
+        Removal_evaluation& ev = evaluations[k];
+        if (ev.contains_failure || !state.still_valid(ev, s.edges, s.piece_a, s.piece_b)) {
+          ++result.rejected_containing_failure;
+          failed.insert(key_of(s));
+          continue;
+        }
         ++result.tests;
-        if (evaluations[k].early_reject) ++result.rejected_early;
-        if (!evaluations[k].passes) {
+        if (ev.early_reject) ++result.rejected_early;
+        if (!ev.passes) {
+          state.learn_failure(s.edges, s.piece_a, s.piece_b, ev);
           failed.insert(key_of(s));
           continue;
         }
@@ -481,7 +548,6 @@ void absorb_small_pieces(Removal_state<Tester>& state, const Importance& importa
         const int q = neighbours[k].first;
         Removal_evaluation& ev = evaluations[k];
         ++result.tests;
-        if (!ev.passes) state.remember_failed_pair(p, q);
         if (ev.passes && (best < 0 || ev.delta < best_ev.delta)) {
           best = q;
           best_ev = std::move(ev);
@@ -532,14 +598,34 @@ struct Smallest_first_removal {
     };
     using Key = std::tuple<int, std::size_t, int, std::size_t>;
     std::set<Key> tried;  // merges that failed, in those versions
-    struct Passed {
+    // An attempt is "all shared seams", then, if that fails (not by the bound), "the longest
+    // shared seam" alone.
+    struct Step {
+      const std::vector<Edge_index>* edges;
       Removal_evaluation evaluation;
-      bool used_longest;
     };
-    // Tests and early rejections of evaluations not yet decided: counted when their attempt's
-    // turn comes, so that the counts do not depend on how many ran ahead.
-    std::map<Key, std::pair<std::size_t, std::size_t>> pending_counts;
-    std::map<Key, Passed> passed;  // merges that pass, evaluated ahead of their turn
+    using Outcome = std::vector<Step>;
+    auto pieces_of = [](const Attempt& t) {
+      return std::pair(std::min(t.p, t.n->piece), std::max(t.p, t.n->piece));
+    };
+    auto evaluate_attempt = [&](const Attempt& t) {
+      const auto [a, b] = pieces_of(t);
+      Outcome steps;
+      steps.push_back({&t.n->all, state.evaluate(t.n->all, a, b)});
+      const Removal_evaluation& first = steps.front().evaluation;
+      if (!first.passes && !first.early_reject && t.n->longest.size() < t.n->all.size())
+        steps.push_back({&t.n->longest, state.evaluate(t.n->longest, a, b)});
+      return steps;
+    };
+    // Evaluated ahead of its turn, an attempt may have missed failures learnt since: then it
+    // is evaluated again at its turn, so that every decision and count is the serial one.
+    auto still_valid = [&](const Outcome& steps, const Attempt& t) {
+      const auto [a, b] = pieces_of(t);
+      for (const Step& step : steps)
+        if (!state.still_valid(step.evaluation, *step.edges, a, b)) return false;
+      return true;
+    };
+    std::map<Key, Outcome> ahead;  // attempts evaluated before their turn
     const std::size_t workers = std::max<std::size_t>(
         1, options.threads == 0 ? internal::worker_count() : options.threads);
     for (;;) {
@@ -567,8 +653,10 @@ struct Smallest_first_removal {
       // Every attempt still open, in decision order: smallest piece first, longest shared
       // seam first. The first that passes is applied; evaluating a few ahead, in parallel,
       // does not change which.
+      // p with q and q with p are the same merge (the same edges, in the same order).
       auto key_of = [&](const Attempt& t) {
-        return Key(t.p, state.version(t.p), t.n->piece, state.version(t.n->piece));
+        const auto [a, b] = pieces_of(t);
+        return Key(a, state.version(a), b, state.version(b));
       };
       std::vector<Attempt> attempts;
       for (int p : order) {
@@ -580,9 +668,7 @@ struct Smallest_first_removal {
           return state.piece(x->piece).area < state.piece(y->piece).area;
         });
         for (const Neighbour* n : list) {
-          const Key key(p, state.version(p), n->piece, state.version(n->piece));
-          // A failure found ahead of its turn still takes its turn, to be counted then.
-          if (!tried.count(key) || pending_counts.count(key)) attempts.push_back({p, n});
+          if (!tried.count(key_of({p, n}))) attempts.push_back({p, n});
         }
       }
       bool merged = false;
@@ -591,55 +677,44 @@ struct Smallest_first_removal {
       std::size_t next = 0;  // first attempt not yet decided
       while (next < attempts.size()) {
         std::vector<std::size_t> batch;
+        std::set<Key> in_batch;
         for (std::size_t i = next; i < attempts.size() && batch.size() < workers; ++i)
-          if (!stale(attempts[i]) && !passed.count(key_of(attempts[i])) && !tried.count(key_of(attempts[i])))
+          if (!stale(attempts[i]) && !ahead.count(key_of(attempts[i])) && !tried.count(key_of(attempts[i])) &&
+              in_batch.insert(key_of(attempts[i])).second)
             batch.push_back(i);
-        std::vector<Removal_evaluation> evaluations(batch.size());
-        std::vector<char> used_longest(batch.size(), 0);
-        std::vector<std::size_t> tests(batch.size(), 0);
-        internal::parallel_for_index(batch.size(), options.threads, [&](std::size_t k) {
-          const Attempt& t = attempts[batch[k]];
-          const int a = std::min(t.p, t.n->piece), b = std::max(t.p, t.n->piece);
-          evaluations[k] = state.evaluate(t.n->all, a, b);
-          ++tests[k];
-          if (!evaluations[k].passes && !evaluations[k].early_reject &&
-              t.n->longest.size() < t.n->all.size()) {
-            evaluations[k] = state.evaluate(t.n->longest, a, b);
-            ++tests[k];
-            used_longest[k] = 1;
-          }
-        });
-        for (std::size_t k = 0; k < batch.size(); ++k) {
-          const Key key = key_of(attempts[batch[k]]);
-          pending_counts[key] = {tests[k], evaluations[k].early_reject ? 1u : 0u};
-          if (evaluations[k].passes) {
-            passed.emplace(key, Passed{std::move(evaluations[k]), used_longest[k] != 0});
-          } else {
-            tried.insert(key);
-            const Attempt& t = attempts[batch[k]];
-            if (!evaluations[k].early_reject) state.remember_failed_pair(t.p, t.n->piece);
-          }
-        }
+        std::vector<Outcome> outcomes(batch.size());
+        internal::parallel_for_index(batch.size(), options.threads,
+                                     [&](std::size_t k) { outcomes[k] = evaluate_attempt(attempts[batch[k]]); });
+        for (std::size_t k = 0; k < batch.size(); ++k) ahead[key_of(attempts[batch[k]])] = std::move(outcomes[k]);
         bool waiting = false;
         for (; next < attempts.size(); ++next) {
-          if (stale(attempts[next])) continue;
-          const Key key = key_of(attempts[next]);
-          const auto counts = pending_counts.find(key);
-          if (counts != pending_counts.end()) {
-            result.tests += counts->second.first;
-            result.rejected_early += counts->second.second;
-            pending_counts.erase(counts);
-          }
-          if (tried.count(key)) continue;
-          const auto it = passed.find(key);
-          if (it == passed.end()) {  // not evaluated yet: next batch
+          const Attempt& t = attempts[next];
+          if (stale(t) || tried.count(key_of(t))) continue;
+          const auto found = ahead.find(key_of(t));
+          if (found == ahead.end()) {  // not evaluated yet: next batch
             waiting = true;
             break;
           }
-          const Attempt& t = attempts[next];
-          state.apply(it->second.used_longest ? t.n->longest : t.n->all, std::min(t.p, t.n->piece),
-                      std::max(t.p, t.n->piece), std::move(it->second.evaluation));
-          passed.erase(it);
+          Outcome steps = std::move(found->second);
+          ahead.erase(found);
+          if (!still_valid(steps, t)) steps = evaluate_attempt(t);
+          const auto [a, b] = pieces_of(t);
+          for (const Step& step : steps) {
+            const Removal_evaluation& ev = step.evaluation;
+            if (ev.contains_failure) {
+              ++result.rejected_containing_failure;
+              continue;
+            }
+            ++result.tests;
+            if (ev.early_reject) ++result.rejected_early;
+            if (!ev.passes) state.learn_failure(*step.edges, a, b, ev);
+          }
+          Step& last = steps.back();
+          if (!last.evaluation.passes) {
+            tried.insert(key_of(t));
+            continue;
+          }
+          state.apply(*last.edges, a, b, std::move(last.evaluation));
           ++result.removed_segments;
           merged = true;
           changed.insert(t.p);
@@ -647,6 +722,7 @@ struct Smallest_first_removal {
         }
         if (!waiting) break;
       }
+      ahead.clear();  // what is left was for pieces that have changed
       if (!merged) break;
     }
     // Seam by seam: a pair that failed as a whole may still lose one seam (measured: two to

@@ -123,6 +123,7 @@ Json seam_removal_json(const Seam_removal_result& r, std::size_t pieces_before,
   j["absorbed_small_pieces"] = r.absorbed_small;
   j["tests"] = r.tests;
   j["rejected_by_bound"] = r.rejected_early;
+  j["rejected_containing_failure"] = r.rejected_containing_failure;
   return j;
 }
 
