@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "test_meshes.h"
 
+#include <plushseg/final_flattening.h>
 #include <plushseg/pipeline.h>
 #include <plushseg/seam_removal.h>
 
@@ -236,6 +237,31 @@ TEST(SeamRemoval, SameForAnyThreadCountAndNumbering) {
   }
   const Pipeline_run other = run_pipeline(prepare_mesh(renumbered), Strategy_kind::smallest, 2);
   EXPECT_EQ(pieces_by_input_face(other, face_old), pieces_by_input_face(one));
+}
+
+// The final flattening (final_flattening.h) stops once every run is within run_tolerance of its
+// 3D length: four flat quadrants laid out 1 % too large (δ 2 %, inside h) come back within it.
+TEST(FinalFlattening, StopsOnceEveryRunIsWithinItsTolerance) {
+  for (const double tolerance : {0.001, 0.0}) {
+    Quadrants grid(8);
+    for (Flattened_patch& p : grid.pieces) {
+      for (Eigen::Vector2d& x : p.uv) x *= 1.01;
+      const Patch_view view(grid.mesh, grid.seams, grid.seam_vertices, p.faces);
+      ASSERT_NEAR(worst_run_error(boundary_run_targets(view), p.uv), 0.01, 1e-9);
+    }
+    Final_flattening_options options;
+    options.run_tolerance = tolerance;
+    const Final_flattening_result r =
+        equalize_seam_lengths(grid.mesh, grid.seams, grid.seam_vertices, grid.pieces, options);
+    SCOPED_TRACE(tolerance);
+    EXPECT_EQ(r.equalised_pieces, 4u);
+    for (const Flattened_patch& p : grid.pieces) {
+      const Patch_view view(grid.mesh, grid.seams, grid.seam_vertices, p.faces);
+      const double error = worst_run_error(boundary_run_targets(view), p.uv);
+      EXPECT_LE(error, tolerance > 0 ? tolerance : 1e-5);
+      EXPECT_LE(p.delta, 0.05);
+    }
+  }
 }
 
 TEST(SeamGraph, SegmentsFromAnEdgeListMatchAFullScan) {

@@ -32,6 +32,11 @@ struct Final_flattening_options {
   Developability_options test;
   /// ARAP iterations with every run pulled to its 3D length.
   std::size_t interior_iterations = 100;
+  /// The iterations stop once every run is within this (relative) of its 3D length: the two
+  /// sides of a seam then agree to twice that, well inside max_mismatch. Iterating on to
+  /// convergence changed little but the time (bear: 0.13 s against 0.03 s; worst mismatch
+  /// 0.45 % either way). 0: iterate to convergence.
+  double run_tolerance = 0.001;
   /// Stiffness of the run springs, relative to the mean cotangent weight.
   double length_weight = 20;
   /// finalize_pieces(): the two sides of every seam must agree to this (relative).
@@ -120,7 +125,12 @@ inline Final_flattening_result equalize_seam_lengths(const Surface_mesh& mesh, S
     Arap_options arap;
     arap.iterations = options.interior_iterations;
     arap.tolerance = 1e-9;
-    Flattening flat = flatten_arap(view, g, p.uv, arap, {}, {}, options.length_weight, runs);
+    const Flattening_monitor runs_reached = [&](const std::vector<Eigen::Vector2d>& uv, std::size_t iteration) {
+      return iteration > 0 && run_error(uv) <= options.run_tolerance;
+    };
+    Flattening flat = flatten_arap(view, g, p.uv, arap,
+                                   options.run_tolerance > 0 ? runs_reached : Flattening_monitor(), {},
+                                   options.length_weight, runs);
     Developability_result check;
     if (flat.ok) {
       check.uv = std::move(flat.uv);
