@@ -199,25 +199,30 @@ inline Flattening flatten_lscm(const Patch_view& patch, const Patch_geometry& g)
     out.message = "degenerate patch";
     return out;
   }
-  // Unknowns u (0..n-1) and v (n..2n-1); energy ½(uᵀLu + vᵀLv) − signed area.
-  std::vector<Eigen::Triplet<double>> t = internal::patch_laplacian_entries(patch, g);
-  const std::size_t laplacian_entries = t.size();
-  for (std::size_t k = 0; k < laplacian_entries; ++k)
-    t.emplace_back(t[k].row() + n, t[k].col() + n, t[k].value());
+  // Unknowns u_i (2i) and v_i (2i + 1), side by side so that the boundary's coupling of u
+  // and v stays near the diagonal (u first, then v, filled the factor in across the two
+  // blocks); energy ½(uᵀLu + vᵀLv) − signed area.
+  const std::vector<Eigen::Triplet<double>> laplacian = internal::patch_laplacian_entries(patch, g);
+  std::vector<Eigen::Triplet<double>> t;
+  t.reserve(2 * laplacian.size() + 4 * loop.size());
+  for (const auto& e : laplacian) {
+    t.emplace_back(2 * e.row(), 2 * e.col(), e.value());
+    t.emplace_back(2 * e.row() + 1, 2 * e.col() + 1, e.value());
+  }
   for (Halfedge_index h : loop) {  // area = ½ Σ (u_a v_b − u_b v_a) over boundary edges a→b
     const int a = patch.wedge_at_source(h), b = patch.wedge_at_target(h);
-    t.emplace_back(a, n + b, -0.5);
-    t.emplace_back(n + b, a, -0.5);
-    t.emplace_back(b, n + a, 0.5);
-    t.emplace_back(n + a, b, 0.5);
+    t.emplace_back(2 * a, 2 * b + 1, -0.5);
+    t.emplace_back(2 * b + 1, 2 * a, -0.5);
+    t.emplace_back(2 * b, 2 * a + 1, 0.5);
+    t.emplace_back(2 * a + 1, 2 * b, 0.5);
   }
   Eigen::SparseMatrix<double> H(2 * n, 2 * n);
   H.setFromTriplets(t.begin(), t.end());
   // Eliminate the pinned unknowns.
   std::vector<int> free_index(2 * n, -1);
   std::vector<double> fixed(2 * n, 0.0);
-  const int pinned[4] = {pin0, n + pin0, pin1, n + pin1};
-  fixed[pin1] = distance;
+  const int pinned[4] = {2 * pin0, 2 * pin0 + 1, 2 * pin1, 2 * pin1 + 1};
+  fixed[2 * pin1] = distance;
   int m = 0;
   for (int i = 0; i < 2 * n; ++i)
     if (std::find(std::begin(pinned), std::end(pinned), i) == std::end(pinned)) free_index[i] = m++;
@@ -242,8 +247,8 @@ inline Flattening flatten_lscm(const Patch_view& patch, const Patch_geometry& g)
   const Eigen::VectorXd x = m > 0 ? Eigen::VectorXd(solver.solve(rhs)) : Eigen::VectorXd();
   out.uv.resize(n);
   for (int i = 0; i < n; ++i) {
-    const double u = free_index[i] >= 0 ? x[free_index[i]] : fixed[i];
-    const double v = free_index[n + i] >= 0 ? x[free_index[n + i]] : fixed[n + i];
+    const double u = free_index[2 * i] >= 0 ? x[free_index[2 * i]] : fixed[2 * i];
+    const double v = free_index[2 * i + 1] >= 0 ? x[free_index[2 * i + 1]] : fixed[2 * i + 1];
     out.uv[i] = Eigen::Vector2d(u, v);
   }
   out.ok = internal::all_finite(out.uv);
