@@ -451,6 +451,20 @@ class Removal_state {
 
 namespace internal {
 
+// An evaluation whose turn has come: counted (a test, or a merge refused untested), and
+// learnt from when it failed. Strategies call it in decision order.
+template <class Tester>
+void decide_evaluation(Removal_state<Tester>& state, const std::vector<Edge_index>& edges, int a, int b,
+                       const Removal_evaluation& ev, Seam_removal_result& result) {
+  if (ev.contains_failure) {
+    ++result.rejected_containing_failure;
+    return;
+  }
+  ++result.tests;
+  if (ev.early_reject) ++result.rejected_early;
+  if (!ev.passes) state.learn_failure(edges, a, b, ev);
+}
+
 // The paper's pass: the least important removable segment first; a segment that fails is
 // tried again only once a piece on its side has changed.
 //
@@ -493,15 +507,12 @@ void greedy_pass(Removal_state<Tester>& state, const Importance& importance,
       for (std::size_t k = 0; k < count; ++k) {
         Removal_segment& s = segments[open[next + k]];
         Removal_evaluation& ev = evaluations[k];
-        if (ev.contains_failure || !state.still_valid(ev, s.edges, s.piece_a, s.piece_b)) {
-          ++result.rejected_containing_failure;
-          failed.insert(key_of(s));
-          continue;
+        if (!state.still_valid(ev, s.edges, s.piece_a, s.piece_b)) {  // what the serial pass would see
+          ev = Removal_evaluation();
+          ev.contains_failure = true;
         }
-        ++result.tests;
-        if (ev.early_reject) ++result.rejected_early;
+        decide_evaluation(state, s.edges, s.piece_a, s.piece_b, ev, result);
         if (!ev.passes) {
-          state.learn_failure(s.edges, s.piece_a, s.piece_b, ev);
           failed.insert(key_of(s));
           continue;
         }
@@ -699,16 +710,7 @@ struct Smallest_first_removal {
           ahead.erase(found);
           if (!still_valid(steps, t)) steps = evaluate_attempt(t);
           const auto [a, b] = pieces_of(t);
-          for (const Step& step : steps) {
-            const Removal_evaluation& ev = step.evaluation;
-            if (ev.contains_failure) {
-              ++result.rejected_containing_failure;
-              continue;
-            }
-            ++result.tests;
-            if (ev.early_reject) ++result.rejected_early;
-            if (!ev.passes) state.learn_failure(*step.edges, a, b, ev);
-          }
+          for (const Step& step : steps) internal::decide_evaluation(state, *step.edges, a, b, step.evaluation, result);
           Step& last = steps.back();
           if (!last.evaluation.passes) {
             tried.insert(key_of(t));
