@@ -16,6 +16,7 @@ add_executable(plushseg_tests
   seam_removal_test.cpp
   simplification_test.cpp
   pattern_sheet_test.cpp
+  speculation_test.cpp
   tool_test.cpp)
 # libxml2 parses the SVG in the sheet tests.
 pkg_check_modules(LIBXML2 REQUIRED IMPORTED_TARGET libxml-2.0)

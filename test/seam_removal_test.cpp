@@ -17,6 +17,7 @@ struct Pipeline_run {
   Prepared_mesh prepared;
   Seam_removal_result removal;
   std::size_t local_pieces = 0;
+  std::size_t local_tests = 0;
 };
 
 Pipeline_run run_pipeline(Prepared_mesh prepared, Strategy_kind strategy = Strategy_kind::smallest,
@@ -25,9 +26,11 @@ Pipeline_run run_pipeline(Prepared_mesh prepared, Strategy_kind strategy = Strat
   r.prepared = std::move(prepared);
   structural.threads = threads;
   Structural_seams s = generate_structural_seams(r.prepared, structural);
-  const Developable_patch_options patch_options;
+  Developable_patch_options patch_options;
+  patch_options.local.threads = threads;
   Local_seam_result local = generate_developable_patches(r.prepared, s, patch_options);
   r.local_pieces = local.patches.size();
+  r.local_tests = local.tests;
   Seam_removal_pipeline_options options;
   options.strategy = strategy;
   options.removal.threads = threads;
@@ -220,6 +223,8 @@ TEST(SeamRemoval, SameForAnyThreadCountAndNumbering) {
   const Polygon_soup soup = read_polygon_soup_file(test::data_path("cow.off"));
   const Pipeline_run one = run_pipeline(prepare_mesh(soup), Strategy_kind::smallest, 1);
   const Pipeline_run two = run_pipeline(prepare_mesh(soup), Strategy_kind::smallest, 2);
+  EXPECT_EQ(one.local_pieces, two.local_pieces);
+  EXPECT_EQ(one.local_tests, two.local_tests);
   EXPECT_EQ(pieces_by_input_face(one), pieces_by_input_face(two));
   EXPECT_EQ(one.removal.tests, two.removal.tests);
   EXPECT_EQ(one.removal.rejected_containing_failure, two.removal.rejected_containing_failure);

@@ -14,6 +14,7 @@
 #include <plushseg/internal/cheapest_path.h>
 #include <plushseg/internal/graph_search.h>
 #include <plushseg/internal/parallel.h>
+#include <plushseg/internal/speculation.h>
 #include <plushseg/patches.h>
 #include <plushseg/progress.h>
 
@@ -22,6 +23,7 @@
 #include <deque>
 #include <exception>
 #include <limits>
+#include <memory>
 #include <numeric>
 #include <queue>
 #include <string>
@@ -518,10 +520,11 @@ inline Flattened_patch make_flattened_patch(const Patch_view& view, std::vector<
 /// Adds the passing pieces, and the counts, to `result`. `total_faces` scales the progress.
 ///
 /// The patches are decided one after the other from a queue, but tested and split ahead of
-/// their turn, several at once: a test depends on the seams at the patch's vertices (where
-/// its boundary has junctions), so a result computed ahead is used only if no cut applied
-/// since touched one of those vertices, and is computed again otherwise. The seams are
-/// therefore those of the one-at-a-time loop, whatever the number of threads.
+/// their turn on the other threads (internal::Speculation): a test depends on the seams at
+/// the patch's vertices (where its boundary has junctions), so a result computed ahead is used
+/// only if no cut applied since touched one of those vertices, and is computed again
+/// otherwise. The seams are therefore those of the one-at-a-time loop, whatever the number of
+/// threads.
 template <class Tester, class EdgeWeightMap>
 void develop_patches(const Surface_mesh& mesh, Seam_edge_map seams, Seam_vertex_map seam_vertices,
                      EdgeWeightMap weights, const Tester& tester, const Local_seam_options& options,
@@ -530,31 +533,24 @@ void develop_patches(const Surface_mesh& mesh, Seam_edge_map seams, Seam_vertex_
   PLUSHSEG_REQUIRE_DEVELOPABILITY_TESTER(Tester);
   struct Outcome {
     bool computed = false, passes = false, rejected_by_bound = false;
-    std::size_t stamp = 0;           // the clock when it was computed
     Flattened_patch piece;           // when it passes
     std::vector<Edge_index> cut;     // when it fails: the split
     const char* kind = "";
     std::exception_ptr error;
   };
-  std::deque<Outcome> ahead(queue.size());  // ahead[i] belongs to queue[i]
-  std::vector<std::size_t> touched_at(mesh.number_of_vertices(), 0);
-  std::size_t clock = 0;
-  auto touch = [&](Edge_index e) {
-    touched_at[mesh.vertex(e, 0)] = touched_at[mesh.vertex(e, 1)] = clock;
-  };
-  auto still_valid = [&](const Outcome& o, const std::vector<Face_index>& faces) {
-    if (!o.computed) return false;
-    for (Face_index f : faces)
-      for (Vertex_index v : mesh.vertices_around_face(mesh.halfedge(f)))
-        if (touched_at[v] > o.stamp) return false;
-    return true;
+  // Tests run on other threads read the seams from these copies, which this thread updates
+  // as it cuts; a test that raced a cut touched a vertex it read, and is discarded.
+  internal::Shared_flags<Edge_index> shared_seams(mesh.edges(), mesh.number_of_edges(), seams);
+  internal::Shared_flags<Vertex_index> shared_seam_vertices(mesh.vertices(), mesh.number_of_vertices(), seam_vertices);
+  auto copy_seam = [&](Edge_index e) {
+    shared_seams.set(e, seams[e]);
+    for (int k = 0; k < 2; ++k) shared_seam_vertices.set(mesh.vertex(e, k), seam_vertices[mesh.vertex(e, k)]);
   };
   // Tests, and splits if it fails, a patch that is a disc; leaves `o` not computed otherwise.
   auto compute = [&](const std::vector<Face_index>& faces, Outcome& o) {
     o = Outcome();
-    o.stamp = clock;
     try {
-      const Patch_view view(mesh, seams, seam_vertices, faces);
+      const Patch_view view(mesh, shared_seams.map(), shared_seam_vertices.map(), faces);
       if (!view.is_disc()) return;
       o.computed = true;
       Developability_result test = tester(view, options.test);
@@ -572,66 +568,102 @@ void develop_patches(const Surface_mesh& mesh, Seam_edge_map seams, Seam_vertex_
       o.error = std::current_exception();
     }
   };
-  // How many patches are tested at once: one per thread, twice over to balance their sizes;
-  // one thread tests only the patch whose turn it is.
-  const std::size_t workers = options.threads == 0 ? internal::worker_count() : options.threads;
-  const std::size_t lookahead = workers <= 1 ? 1 : 2 * workers;
-  double done_faces = 0;
-  while (!queue.empty()) {
-    if (!still_valid(ahead.front(), queue.front())) {
-      std::vector<std::size_t> batch;
-      for (std::size_t i = 0; i < queue.size() && batch.size() < lookahead; ++i)
-        if (i == 0 || !still_valid(ahead[i], queue[i])) batch.push_back(i);
-      internal::parallel_for_index(batch.size(), options.threads,
-                                   [&](std::size_t k) { compute(queue[batch[k]], ahead[batch[k]]); });
-    }
-    std::vector<Face_index> faces = std::move(queue.front());
-    Outcome o = std::move(ahead.front());
-    queue.pop_front();
-    ahead.pop_front();
-    if (!o.computed) {  // not a disc: cut it to one first, then test
+  using Job = internal::Speculative_job<Outcome>;
+  struct Ahead {
+    std::shared_ptr<Job> job;
+    std::size_t stamp = 0;  // the clock when it was launched
+  };
+  std::vector<std::size_t> touched_at(mesh.number_of_vertices(), 0);
+  std::size_t clock = 0;
+  auto touch = [&](Edge_index e) {
+    touched_at[mesh.vertex(e, 0)] = touched_at[mesh.vertex(e, 1)] = clock;
+  };
+  auto still_valid = [&](const Ahead& a, const std::vector<Face_index>& faces) {
+    if (!a.job) return false;
+    for (Face_index f : faces)
+      for (Vertex_index v : mesh.vertices_around_face(mesh.halfedge(f)))
+        if (touched_at[v] > a.stamp) return false;
+    return true;
+  };
+  internal::run_with_threads(options.threads, [&] {
+    internal::Speculation speculation(options.threads != 1);
+    // Patches tested ahead, eight per thread (Triceratops, local seams on two threads: 136 ms
+    // with two, 110 with eight, 112 with sixteen; one thread 155 ms): most patches ahead are
+    // siblings of the one being cut, so some window is needed to find work the cut leaves valid.
+    const std::size_t window = speculation.parallel()
+                                   ? 8 * (options.threads == 0 ? internal::worker_count() : options.threads)
+                                   : 1;
+    std::deque<Ahead> ahead(queue.size());  // ahead[i] belongs to queue[i]
+    auto launch = [&](std::size_t i) {
+      if (ahead[i].job) ahead[i].job->cancel();
+      auto faces = std::make_shared<const std::vector<Face_index>>(queue[i]);  // the job's own copy
+      ahead[i].job = std::make_shared<Job>([&compute, faces](Outcome& o) { compute(*faces, o); });
+      ahead[i].stamp = clock;
+      speculation.launch(ahead[i].job);
+    };
+    auto help = [&] {
+      for (std::size_t i = 1; i < ahead.size() && i < window; ++i)
+        if (ahead[i].job && ahead[i].job->try_run()) return true;
+      return false;
+    };
+    double done_faces = 0;
+    while (!queue.empty()) {
+      for (std::size_t i = 0; i < queue.size() && i < window; ++i)
+        if (!still_valid(ahead[i], queue[i])) launch(i);
+      std::vector<Face_index> faces = std::move(queue.front());
+      Ahead front = std::move(ahead.front());
+      queue.pop_front();
+      ahead.pop_front();
+      internal::Speculation::finish(*front.job, help);
+      Outcome o = std::move(front.job->result());
+      if (!o.computed) {  // not a disc: cut it to one first, then test
+        ++clock;
+        const std::size_t before = result.disc_cut_edges;
+        result.disc_cut_edges += cut_to_disc(mesh, seams, seam_vertices, weights, faces);
+        if (result.disc_cut_edges != before)
+          for (Face_index f : faces)
+            for (Halfedge_index h : mesh.halfedges_around_face(mesh.halfedge(f)))
+              if (seams[mesh.edge(h)]) {
+                copy_seam(mesh.edge(h));
+                touch(mesh.edge(h));
+              }
+        compute(faces, o);
+      }
+      if (o.error) std::rethrow_exception(o.error);
+      ++result.tests;
+      if (o.rejected_by_bound) ++result.rejected_by_bound;
+      if (o.passes) {
+        result.patches.push_back(std::move(o.piece));
+        done_faces += static_cast<double>(faces.size());
+        if (total_faces > 0) internal::report_progress(progress, "local seams", done_faces / total_faces);
+        continue;
+      }
+      const std::string kind = o.kind;
+      if (kind == "isoline") ++result.isoline_splits;
+      else if (kind == "chord") ++result.chord_splits;
+      else ++result.halving_splits;
       ++clock;
-      const std::size_t before = result.disc_cut_edges;
-      result.disc_cut_edges += cut_to_disc(mesh, seams, seam_vertices, weights, faces);
-      if (result.disc_cut_edges != before)
-        for (Face_index f : faces)
-          for (Halfedge_index h : mesh.halfedges_around_face(mesh.halfedge(f)))
-            if (seams[mesh.edge(h)]) touch(mesh.edge(h));
-      compute(faces, o);
+      for (Edge_index e : o.cut) {
+        if (!seams[e]) ++result.local_seam_edges;
+        set_seam(mesh, seams, seam_vertices, e, true);
+        copy_seam(e);
+        touch(e);
+      }
+      // The parts: components of the patch across what is not a seam now; they are tested,
+      // and made discs, in turn.
+      const Patch_view cut_view(mesh, seams, seam_vertices, faces);
+      const auto parts = internal::components_within(cut_view, std::vector<char>(faces.size(), 1));
+      if (parts.size() < 2)
+        throw Solver_error("splitting a patch of " + std::to_string(faces.size()) + " faces left it in one piece");
+      for (const auto& part : parts) {
+        std::vector<Face_index> part_faces;
+        for (int f : part) part_faces.push_back(faces[f]);
+        std::sort(part_faces.begin(), part_faces.end());
+        queue.push_back(std::move(part_faces));
+        ahead.emplace_back();
+      }
     }
-    if (o.error) std::rethrow_exception(o.error);
-    ++result.tests;
-    if (o.rejected_by_bound) ++result.rejected_by_bound;
-    if (o.passes) {
-      result.patches.push_back(std::move(o.piece));
-      done_faces += static_cast<double>(faces.size());
-      if (total_faces > 0) internal::report_progress(progress, "local seams", done_faces / total_faces);
-      continue;
-    }
-    const std::string kind = o.kind;
-    if (kind == "isoline") ++result.isoline_splits;
-    else if (kind == "chord") ++result.chord_splits;
-    else ++result.halving_splits;
-    ++clock;
-    for (Edge_index e : o.cut) {
-      if (!seams[e]) ++result.local_seam_edges;
-      set_seam(mesh, seams, seam_vertices, e, true);
-      touch(e);
-    }
-    // The parts: components of the patch across what is not a seam now; they are tested,
-    // and made discs, in turn.
-    const Patch_view cut_view(mesh, seams, seam_vertices, faces);
-    const auto parts = internal::components_within(cut_view, std::vector<char>(faces.size(), 1));
-    if (parts.size() < 2)
-      throw Solver_error("splitting a patch of " + std::to_string(faces.size()) + " faces left it in one piece");
-    for (const auto& part : parts) {
-      std::vector<Face_index> part_faces;
-      for (int f : part) part_faces.push_back(faces[f]);
-      std::sort(part_faces.begin(), part_faces.end());
-      queue.push_back(std::move(part_faces));
-      ahead.emplace_back();
-    }
-  }
+  });
 }
 
 /// Puts pieces in a canonical order: faces ascending within a piece, pieces by their lowest
