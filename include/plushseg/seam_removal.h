@@ -17,6 +17,7 @@
 
 #include <plushseg/developability.h>
 #include <plushseg/internal/parallel.h>
+#include <plushseg/internal/speculation.h>
 #include <plushseg/local_seams.h>
 #include <plushseg/patches.h>
 #include <plushseg/progress.h>
@@ -24,7 +25,10 @@
 
 #include <algorithm>
 #include <map>
+#include <memory>
+#include <mutex>
 #include <set>
+#include <shared_mutex>
 #include <string>
 #include <tuple>
 #include <type_traits>
@@ -197,13 +201,18 @@ struct Removal_evaluation {
   bool contains_failure = false;  ///< refused as containing a piece known to fail
   double delta = 0;
   std::size_t failures_known = 0;  ///< Removal_state::failures_known() when it was evaluated
+  bool outdated = false;  ///< not evaluated: a or b had changed when a job ahead started it
+  std::size_t applied_before = 0;  ///< merges applied before it was evaluated
+  std::size_t version_a = 0, version_b = 0;  ///< the pieces' versions it was evaluated on
   Flattened_patch piece;  // filled when it passes
 };
 
 /// The state a removal strategy works on: the pieces (each a disc with a passing flattening),
 /// the seams, and the operations a strategy composes. Strategies see the seams only through
 /// segments(); they decide the order in which evaluate() is tried and apply() what passes.
-/// evaluate() is const and may be called from several threads at once.
+/// evaluate() is const and may be called from several threads at once, also while one thread
+/// calls apply() or learn_failure(): it reads the state under a shared lock, then flattens
+/// without it; still_valid() says whether the result is what evaluating now would give.
 template <class Tester>
 class Removal_state {
  public:
@@ -212,7 +221,8 @@ class Removal_state {
                 std::vector<Flattened_patch> pieces, const Tester& tester,
                 const Seam_removal_options& options)
       : mesh_(mesh), seams_(seams), seam_vertices_(seam_vertices), hard_(hard), weights_(weights),
-        tester_(tester), options_(options), face_piece_(mesh.number_of_faces(), -1) {
+        tester_(tester), options_(options), face_piece_(mesh.number_of_faces(), -1),
+        touched_at_(mesh.number_of_vertices(), 0) {
     for (Flattened_patch& p : pieces) add_piece(std::move(p));
     for (Edge_index e : mesh.edges())
       if (seams[e]) seam_edges_.push_back(e);
@@ -263,9 +273,26 @@ class Removal_state {
   /// start (it sometimes lands in a better layout; worth it where few merges remain); such a
   /// last try also ignores the failures learnt (learn_failure()).
   Removal_evaluation evaluate(std::vector<Edge_index> edges, int a, int b, bool cold_retry = false) const {
+    return evaluate_in_versions(std::move(edges), a, b, nullptr, cold_retry);
+  }
+  /// evaluate(), for an evaluation started ahead of its turn: if a or b is no longer in the
+  /// version given (`versions`: a's, then b's), nothing is evaluated and the result is
+  /// `outdated`.
+  Removal_evaluation evaluate_in_versions(std::vector<Edge_index> edges, int a, int b,
+                                          const std::pair<std::size_t, std::size_t>* versions,
+                                          bool cold_retry = false) const {
     Removal_evaluation ev;
     std::sort(edges.begin(), edges.end());
+    // What is read from the state, under the lock; the flattening after it reads none.
+    std::shared_lock<std::shared_mutex> lock(mutex_);
+    if (versions && (!alive_[a] || !alive_[b] || *versions != std::pair(version_[a], version_[b]))) {
+      ev.outdated = true;
+      return ev;
+    }
     ev.failures_known = failures_.size();
+    ev.applied_before = applied_;
+    ev.version_a = version_[a];
+    ev.version_b = version_[b];
     if (!cold_retry && contains_failed_piece(edges, a, b)) {
       ev.contains_failure = true;
       return ev;
@@ -309,9 +336,12 @@ class Removal_state {
     if (!view.is_disc()) return ev;
     Developability_result r;
     if constexpr (supports_warm_start<Tester>::value) {
-      r = tester_(view, options_.test, warm_start(view, a, b));
+      std::vector<Eigen::Vector2d> start = warm_start(view, a, b);
+      lock.unlock();
+      r = tester_(view, options_.test, std::move(start));
       if (!r.passes && cold_retry) r = tester_(view, options_.test);
     } else {
+      lock.unlock();
       r = tester_(view, options_.test);
     }
     ev.delta = r.delta;
@@ -323,6 +353,11 @@ class Removal_state {
 
   // Applies a passing evaluation: the seams go, b (if different) joins a.
   void apply(const std::vector<Edge_index>& edges, int a, int b, Removal_evaluation&& ev) {
+    std::unique_lock<std::shared_mutex> lock(mutex_);
+    ++applied_;
+    // The seams at these vertices change: so do the junctions of every piece there.
+    for (Edge_index e : edges)
+      for (int k = 0; k < 2; ++k) touched_at_[mesh_.vertex(e, k)] = applied_;
     for (Edge_index e : edges) set_seam(mesh_, seams_, seam_vertices_, e, false);
     seam_edges_.erase(std::remove_if(seam_edges_.begin(), seam_edges_.end(),
                                      [&](Edge_index e) { return !seams_[e]; }),
@@ -352,6 +387,7 @@ class Removal_state {
       return;
     std::sort(edges.begin(), edges.end());
     const Face_index none;
+    std::unique_lock<std::shared_mutex> lock(mutex_);
     failures_.push_back({pieces_[a].faces.front(), a != b ? pieces_[b].faces.front() : none, std::move(edges)});
     failures_of_piece_[a].push_back(failures_.size() - 1);
   }
@@ -381,8 +417,16 @@ class Removal_state {
   }
 
   /// Whether an evaluation made earlier (ahead of its turn) is what evaluating now would give:
-  /// false when a failure learnt since then refuses that merge.
+  /// false when a or b has changed since, when a merge since changed the seams at one of
+  /// their vertices, or when a failure learnt since refuses that merge. Call it from the
+  /// thread that applies.
   bool still_valid(const Removal_evaluation& ev, std::vector<Edge_index> edges, int a, int b) const {
+    if (ev.outdated || ev.version_a != version_[a] || ev.version_b != version_[b]) return false;
+    if (ev.applied_before != applied_)
+      for (int p : {a, b})
+        for (Face_index f : pieces_[p].faces)
+          for (Vertex_index v : mesh_.vertices_around_face(mesh_.halfedge(f)))
+            if (touched_at_[v] > ev.applied_before) return false;
     if (ev.contains_failure || ev.failures_known == failures_.size()) return true;
     std::sort(edges.begin(), edges.end());
     return !contains_failed_piece(edges, a, b);
@@ -447,6 +491,9 @@ class Removal_state {
   std::vector<int> face_piece_;
   std::vector<Failure> failures_;
   std::vector<std::vector<std::size_t>> failures_of_piece_;  // indices in failures_
+  std::size_t applied_ = 0;                // merges applied so far
+  std::vector<std::size_t> touched_at_;    // per vertex: the merge that last changed its seams
+  mutable std::shared_mutex mutex_;        // evaluate() reads under it, apply() writes
 };
 
 namespace internal {
@@ -473,57 +520,75 @@ void decide_evaluation(Removal_state<Tester>& state, const std::vector<Edge_inde
 template <class Tester, class Importance, class Settled>
 void greedy_pass(Removal_state<Tester>& state, const Importance& importance,
                  Seam_removal_result& result, const Settled& settled, std::size_t threads = 1) {
-  // Segments are evaluated a few at a time, in parallel, in the order the one-at-a-time pass
+  // Segments are evaluated ahead, on the other threads, in the order the one-at-a-time pass
   // would take them; the first that passes is applied and the evaluations after it are
   // dropped, so the result and the counts do not depend on the number of threads.
-  const std::size_t batch_size =
-      2 * std::max<std::size_t>(1, threads == 0 ? worker_count() : threads);
-  std::set<std::tuple<std::size_t, std::size_t, std::size_t, std::size_t>> failed;
-  for (;;) {
-    std::vector<Removal_segment> segments = state.segments(importance);
-    std::vector<std::size_t> order(segments.size());
-    std::iota(order.begin(), order.end(), std::size_t(0));
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
-      return segments[x].importance < segments[y].importance;
-    });
-    auto key_of = [&](const Removal_segment& s) {
-      return std::make_tuple(static_cast<std::size_t>(s.edges.front()), s.edges.size(),
-                             state.version(s.piece_a), state.version(s.piece_b));
-    };
-    std::vector<std::size_t> open;
-    for (std::size_t i : order) {
-      const Removal_segment& s = segments[i];
-      if (s.hard || failed.count(key_of(s)) || (s.piece_a != s.piece_b && settled(s.piece_a, s.piece_b))) continue;
-      open.push_back(i);
-    }
-    bool removed = false;
-    for (std::size_t next = 0; next < open.size() && !removed; next += batch_size) {
-      const std::size_t count = std::min(batch_size, open.size() - next);
-      std::vector<Removal_evaluation> evaluations(count);
-      parallel_for_index(count, threads, [&](std::size_t k) {
-        const Removal_segment& s = segments[open[next + k]];
-        evaluations[k] = state.evaluate(s.edges, s.piece_a, s.piece_b);
+  using Job = Speculative_job<Removal_evaluation>;
+  run_with_threads(threads, [&] {
+    Speculation speculation(threads != 1);
+    const std::size_t window = speculation.parallel() ? 4 * (threads == 0 ? worker_count() : threads) : 1;
+    std::set<std::tuple<std::size_t, std::size_t, std::size_t, std::size_t>> failed;
+    for (;;) {
+      std::vector<Removal_segment> segments = state.segments(importance);
+      std::vector<std::size_t> order(segments.size());
+      std::iota(order.begin(), order.end(), std::size_t(0));
+      std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
+        return segments[x].importance < segments[y].importance;
       });
-      for (std::size_t k = 0; k < count; ++k) {
-        Removal_segment& s = segments[open[next + k]];
-        Removal_evaluation& ev = evaluations[k];
-        if (!state.still_valid(ev, s.edges, s.piece_a, s.piece_b)) {  // what the serial pass would see
-          ev = Removal_evaluation();
-          ev.contains_failure = true;
-        }
+      auto key_of = [&](const Removal_segment& s) {
+        return std::make_tuple(static_cast<std::size_t>(s.edges.front()), s.edges.size(),
+                               state.version(s.piece_a), state.version(s.piece_b));
+      };
+      std::vector<std::size_t> open;
+      for (std::size_t i : order) {
+        const Removal_segment& s = segments[i];
+        if (s.hard || failed.count(key_of(s)) || (s.piece_a != s.piece_b && settled(s.piece_a, s.piece_b))) continue;
+        open.push_back(i);
+      }
+      std::vector<std::shared_ptr<Job>> jobs(open.size());
+      auto launch_up_to = [&](std::size_t end) {
+        for (std::size_t k = 0; k < std::min(end, open.size()); ++k)
+          if (!jobs[k]) {
+            const Removal_segment& s = segments[open[k]];  // copied: a job may outlive the list
+            const std::pair versions(state.version(s.piece_a), state.version(s.piece_b));
+            jobs[k] = std::make_shared<Job>([&state, edges = s.edges, a = s.piece_a, b = s.piece_b,
+                                             versions](Removal_evaluation& ev) {
+              try {
+                ev = state.evaluate_in_versions(edges, a, b, &versions);
+              } catch (...) {  // evaluated again at its turn, where the error is reported
+                ev.outdated = true;
+              }
+            });
+            speculation.launch(jobs[k]);
+          }
+      };
+      bool removed = false;
+      for (std::size_t k = 0; k < open.size() && !removed; ++k) {
+        launch_up_to(k + window);
+        std::size_t next = k + 1;
+        Speculation::finish(*jobs[k], [&] {
+          for (; next < std::min(k + window, open.size()); ++next)
+            if (jobs[next]->try_run()) return true;
+          return false;
+        });
+        Removal_segment& s = segments[open[k]];
+        Removal_evaluation ev = std::move(jobs[k]->result());
+        if (!state.still_valid(ev, s.edges, s.piece_a, s.piece_b))  // what the serial pass would see
+          ev = state.evaluate(s.edges, s.piece_a, s.piece_b);
         decide_evaluation(state, s.edges, s.piece_a, s.piece_b, ev, result);
         if (!ev.passes) {
           failed.insert(key_of(s));
           continue;
         }
-        state.apply(s.edges, s.piece_a, s.piece_b, std::move(evaluations[k]));
+        state.apply(s.edges, s.piece_a, s.piece_b, std::move(ev));
         ++result.removed_segments;
         removed = true;
-        break;
       }
+      for (const auto& job : jobs)
+        if (job) job->cancel();
+      if (!removed) return;
     }
-    if (!removed) return;
-  }
+  });
 }
 
 // Tiny pieces: merge into the neighbour that passes with the lowest δ.
@@ -610,123 +675,138 @@ struct Smallest_first_removal {
     using Key = std::tuple<int, std::size_t, int, std::size_t>;
     std::set<Key> tried;  // merges that failed, in those versions
     // An attempt is "all shared seams", then, if that fails (not by the bound), "the longest
-    // shared seam" alone.
-    struct Step {
-      const std::vector<Edge_index>* edges;
-      Removal_evaluation evaluation;
+    // shared seam" alone: one evaluation or two, in that order.
+    using Outcome = std::vector<Removal_evaluation>;
+    // `versions`: those of a and b when an evaluation ahead was launched (null at its turn).
+    auto evaluate_steps = [&state](const std::vector<Edge_index>& all, const std::vector<Edge_index>& longest,
+                                   int a, int b, const std::pair<std::size_t, std::size_t>* versions) {
+      Outcome steps{state.evaluate_in_versions(all, a, b, versions)};
+      const Removal_evaluation& first = steps.front();
+      if (!first.outdated && !first.passes && !first.early_reject && longest.size() < all.size())
+        steps.push_back(state.evaluate_in_versions(longest, a, b, versions));
+      return steps;
     };
-    using Outcome = std::vector<Step>;
     auto pieces_of = [](const Attempt& t) {
       return std::pair(std::min(t.p, t.n->piece), std::max(t.p, t.n->piece));
     };
-    auto evaluate_attempt = [&](const Attempt& t) {
-      const auto [a, b] = pieces_of(t);
-      Outcome steps;
-      steps.push_back({&t.n->all, state.evaluate(t.n->all, a, b)});
-      const Removal_evaluation& first = steps.front().evaluation;
-      if (!first.passes && !first.early_reject && t.n->longest.size() < t.n->all.size())
-        steps.push_back({&t.n->longest, state.evaluate(t.n->longest, a, b)});
-      return steps;
-    };
-    // Evaluated ahead of its turn, an attempt may have missed failures learnt since: then it
-    // is evaluated again at its turn, so that every decision and count is the serial one.
+    auto edges_of = [](const Attempt& t, std::size_t step) { return step == 0 ? &t.n->all : &t.n->longest; };
+    // Evaluated ahead of its turn, an attempt may have missed a merge or a failure learnt
+    // since: then it is evaluated again at its turn, so that every decision and count is the
+    // serial one.
     auto still_valid = [&](const Outcome& steps, const Attempt& t) {
       const auto [a, b] = pieces_of(t);
-      for (const Step& step : steps)
-        if (!state.still_valid(step.evaluation, *step.edges, a, b)) return false;
+      for (std::size_t k = 0; k < steps.size(); ++k)
+        if (!state.still_valid(steps[k], *edges_of(t, k), a, b)) return false;
       return true;
     };
-    std::map<Key, Outcome> ahead;  // attempts evaluated before their turn
-    const std::size_t workers = std::max<std::size_t>(
-        1, options.threads == 0 ? internal::worker_count() : options.threads);
-    for (;;) {
-      const std::vector<Removal_segment> segments = state.segments(importance);
-      std::map<int, std::map<int, Neighbour>> neighbours;
-      for (const auto& s : segments) {
-        if (s.hard || s.piece_a == s.piece_b) continue;
-        for (int side = 0; side < 2; ++side) {
-          const int p = side ? s.piece_b : s.piece_a, q = side ? s.piece_a : s.piece_b;
-          Neighbour& n = neighbours[p][q];
-          n.piece = q;
-          n.shared_length += s.length;
-          n.all.insert(n.all.end(), s.edges.begin(), s.edges.end());
-          if (s.length > n.longest_length) {
-            n.longest_length = s.length;
-            n.longest = s.edges;
+    using Job = internal::Speculative_job<Outcome>;
+    internal::run_with_threads(options.threads, [&] {
+      internal::Speculation speculation(options.threads != 1);
+      // Attempts evaluated ahead: four per thread (Triceratops, removal on two threads).
+      const std::size_t window =
+          speculation.parallel() ? 4 * (options.threads == 0 ? internal::worker_count() : options.threads) : 1;
+      for (;;) {
+        const std::vector<Removal_segment> segments = state.segments(importance);
+        std::map<int, std::map<int, Neighbour>> neighbours;
+        for (const auto& s : segments) {
+          if (s.hard || s.piece_a == s.piece_b) continue;
+          for (int side = 0; side < 2; ++side) {
+            const int p = side ? s.piece_b : s.piece_a, q = side ? s.piece_a : s.piece_b;
+            Neighbour& n = neighbours[p][q];
+            n.piece = q;
+            n.shared_length += s.length;
+            n.all.insert(n.all.end(), s.edges.begin(), s.edges.end());
+            if (s.length > n.longest_length) {
+              n.longest_length = s.length;
+              n.longest = s.edges;
+            }
           }
         }
-      }
-      std::vector<int> order;
-      for (const auto& [p, list] : neighbours) order.push_back(p);
-      std::stable_sort(order.begin(), order.end(), [&](int x, int y) {
-        return state.piece(x).area < state.piece(y).area;
-      });
-      // Every attempt still open, in decision order: smallest piece first, longest shared
-      // seam first. The first that passes is applied; evaluating a few ahead, in parallel,
-      // does not change which.
-      // p with q and q with p are the same merge (the same edges, in the same order).
-      auto key_of = [&](const Attempt& t) {
-        const auto [a, b] = pieces_of(t);
-        return Key(a, state.version(a), b, state.version(b));
-      };
-      std::vector<Attempt> attempts;
-      for (int p : order) {
-        std::vector<const Neighbour*> list;
-        for (const auto& [q, n] : neighbours[p]) list.push_back(&n);
-        // Small with small: the smallest neighbour first (measured against the longest shared
-        // seam first: fewer pieces on four of the six meshes, and never more than greedy).
-        std::stable_sort(list.begin(), list.end(), [&](const Neighbour* x, const Neighbour* y) {
-          return state.piece(x->piece).area < state.piece(y->piece).area;
+        std::vector<int> order;
+        for (const auto& [p, list] : neighbours) order.push_back(p);
+        std::stable_sort(order.begin(), order.end(), [&](int x, int y) {
+          return state.piece(x).area < state.piece(y).area;
         });
-        for (const Neighbour* n : list) {
-          if (!tried.count(key_of({p, n}))) attempts.push_back({p, n});
-        }
-      }
-      bool merged = false;
-      std::set<int> changed;  // pieces merged in this sweep: their attempts wait for the next
-      auto stale = [&](const Attempt& t) { return changed.count(t.p) || changed.count(t.n->piece); };
-      std::size_t next = 0;  // first attempt not yet decided
-      while (next < attempts.size()) {
-        std::vector<std::size_t> batch;
-        std::set<Key> in_batch;
-        for (std::size_t i = next; i < attempts.size() && batch.size() < workers; ++i)
-          if (!stale(attempts[i]) && !ahead.count(key_of(attempts[i])) && !tried.count(key_of(attempts[i])) &&
-              in_batch.insert(key_of(attempts[i])).second)
-            batch.push_back(i);
-        std::vector<Outcome> outcomes(batch.size());
-        internal::parallel_for_index(batch.size(), options.threads,
-                                     [&](std::size_t k) { outcomes[k] = evaluate_attempt(attempts[batch[k]]); });
-        for (std::size_t k = 0; k < batch.size(); ++k) ahead[key_of(attempts[batch[k]])] = std::move(outcomes[k]);
-        bool waiting = false;
-        for (; next < attempts.size(); ++next) {
-          const Attempt& t = attempts[next];
-          if (stale(t) || tried.count(key_of(t))) continue;
-          const auto found = ahead.find(key_of(t));
-          if (found == ahead.end()) {  // not evaluated yet: next batch
-            waiting = true;
-            break;
-          }
-          Outcome steps = std::move(found->second);
-          ahead.erase(found);
-          if (!still_valid(steps, t)) steps = evaluate_attempt(t);
+        // Every attempt still open, in decision order: smallest piece first, smallest
+        // neighbour first. The first that passes is applied; evaluating ahead does not change
+        // which. p with q and q with p are the same merge (the same edges, in the same order).
+        auto key_of = [&](const Attempt& t) {
           const auto [a, b] = pieces_of(t);
-          for (const Step& step : steps) internal::decide_evaluation(state, *step.edges, a, b, step.evaluation, result);
-          Step& last = steps.back();
-          if (!last.evaluation.passes) {
+          return Key(a, state.version(a), b, state.version(b));
+        };
+        std::vector<Attempt> attempts;
+        for (int p : order) {
+          std::vector<const Neighbour*> list;
+          for (const auto& [q, n] : neighbours[p]) list.push_back(&n);
+          // Small with small: the smallest neighbour first (measured against the longest shared
+          // seam first: fewer pieces on four of the six meshes, and never more than greedy).
+          std::stable_sort(list.begin(), list.end(), [&](const Neighbour* x, const Neighbour* y) {
+            return state.piece(x->piece).area < state.piece(y->piece).area;
+          });
+          for (const Neighbour* n : list) {
+            if (!tried.count(key_of({p, n}))) attempts.push_back({p, n});
+          }
+        }
+        bool merged = false;
+        std::set<int> changed;  // pieces merged in this sweep: their attempts wait for the next
+        auto stale = [&](const Attempt& t) { return changed.count(t.p) || changed.count(t.n->piece); };
+        auto open = [&](const Attempt& t) { return !stale(t) && !tried.count(key_of(t)); };
+        std::map<Key, std::shared_ptr<Job>> ahead;  // one job per merge, launched in order
+        auto job_of = [&](const Attempt& t) {
+          auto& job = ahead[key_of(t)];
+          if (!job) {
+            const auto [a, b] = pieces_of(t);
+            // The job's own copies of the edges: it may outlive this sweep's lists.
+            const std::pair versions(state.version(a), state.version(b));
+            job = std::make_shared<Job>([&evaluate_steps, all = t.n->all, longest = t.n->longest, a = a, b = b,
+                                         versions](Outcome& steps) {
+              try {
+                steps = evaluate_steps(all, longest, a, b, &versions);
+              } catch (...) {  // evaluated again at its turn, where the error is reported
+                steps.assign(1, Removal_evaluation());
+                steps.front().outdated = true;
+              }
+            });
+            speculation.launch(job);
+          }
+          return job;
+        };
+        for (std::size_t next = 0; next < attempts.size(); ++next) {
+          const Attempt& t = attempts[next];
+          if (!open(t)) continue;
+          const std::shared_ptr<Job> job = job_of(t);
+          // The next open attempts are launched too, and run here while a worker runs this one.
+          std::vector<std::shared_ptr<Job>> upcoming;
+          for (std::size_t i = next + 1; i < attempts.size() && upcoming.size() + 1 < window; ++i)
+            if (open(attempts[i])) upcoming.push_back(job_of(attempts[i]));
+          internal::Speculation::finish(*job, [&] {
+            for (const auto& other : upcoming)
+              if (other->try_run()) return true;
+            return false;
+          });
+          Outcome steps = std::move(job->result());
+          ahead.erase(key_of(t));
+          const auto [a, b] = pieces_of(t);
+          if (!still_valid(steps, t)) steps = evaluate_steps(t.n->all, t.n->longest, a, b, nullptr);
+          for (std::size_t k = 0; k < steps.size(); ++k)
+            internal::decide_evaluation(state, *edges_of(t, k), a, b, steps[k], result);
+          Removal_evaluation& last = steps.back();
+          if (!last.passes) {
             tried.insert(key_of(t));
             continue;
           }
-          state.apply(*last.edges, a, b, std::move(last.evaluation));
+          state.apply(*edges_of(t, steps.size() - 1), a, b, std::move(last));
           ++result.removed_segments;
           merged = true;
           changed.insert(t.p);
           changed.insert(t.n->piece);
+          for (const auto& [key, other] : ahead)  // stale now: not worth starting
+            if (changed.count(std::get<0>(key)) || changed.count(std::get<2>(key))) other->cancel();
         }
-        if (!waiting) break;
+        for (const auto& [key, job] : ahead) job->cancel();  // for pieces that have changed
+        if (!merged) break;
       }
-      ahead.clear();  // what is left was for pieces that have changed
-      if (!merged) break;
-    }
+    });
     // Seam by seam: a pair that failed as a whole may still lose one seam (measured: two to
     // five more removals per mesh).
     internal::greedy_pass(state, importance, result, [](int, int) { return false; }, options.threads);
