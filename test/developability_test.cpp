@@ -393,6 +393,39 @@ TEST(LocalSeams, ALargePatchIsCutByAChordThatDividesIt) {
   EXPECT_LT(smaller_share(view, nearest), 0.01);
 }
 
+// Tries run ahead on other threads (seam_straightening.h) give the serial moves exactly.
+TEST(SeamStraightening, SameForAnyThreadCount) {
+  Prepared_mesh one = load_mesh(test::data_path("elephant.off"));
+  Structural_seams structural_one = generate_structural_seams(one);
+  const Developable_patch_options options;
+  Local_seam_result developable = generate_developable_patches(one, structural_one, options);
+  std::vector<Flattened_patch> pieces_one =
+      remove_unneeded_seams(one, structural_one, std::move(developable), options).pieces;
+  Prepared_mesh two = one;
+  Structural_seams structural_two = structural_one;
+  std::vector<Flattened_patch> pieces_two = pieces_one;
+  Seam_straightening_options serial, parallel;
+  serial.threads = 1;
+  parallel.threads = 2;
+  const Seam_straightening_result r1 = straighten_piece_seams(one, structural_one, pieces_one, options, serial);
+  const Seam_straightening_result r2 = straighten_piece_seams(two, structural_two, pieces_two, options, parallel);
+  EXPECT_GT(r1.straightened, 0u);
+  EXPECT_EQ(r1.segments, r2.segments);
+  EXPECT_EQ(r1.tried, r2.tried);
+  EXPECT_EQ(r1.straightened, r2.straightened);
+  EXPECT_EQ(r1.tests, r2.tests);
+  ASSERT_EQ(pieces_one.size(), pieces_two.size());
+  for (std::size_t k = 0; k < pieces_one.size(); ++k) {
+    EXPECT_EQ(pieces_one[k].faces, pieces_two[k].faces);
+    EXPECT_EQ(pieces_one[k].uv, pieces_two[k].uv);
+  }
+  const auto seams_one = one.mesh.property_map<Edge_index, bool>("e:seam").first;
+  const auto seams_two = two.mesh.property_map<Edge_index, bool>("e:seam").first;
+  std::size_t differ = 0;
+  for (Edge_index e : one.mesh.edges()) differ += seams_one[e] != seams_two[e];
+  EXPECT_EQ(differ, 0u);
+}
+
 TEST(SeamStraightening, PiecesStayAPassingPartitionAndSeamsGetCheaper) {
   Prepared_mesh prepared = load_mesh(test::data_path("triceratops.off"));
   Structural_seams structural = generate_structural_seams(prepared);

@@ -11,6 +11,7 @@
 
 #include <plushseg/developability.h>
 #include <plushseg/internal/cheapest_path.h>
+#include <plushseg/internal/speculation.h>
 #include <plushseg/local_seams.h>
 #include <plushseg/patch_view.h>
 #include <plushseg/patches.h>
@@ -21,6 +22,7 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <memory>
 #include <queue>
 #include <vector>
 
@@ -35,6 +37,9 @@ struct Seam_straightening_options {
   std::size_t corridor_rings = 2;
   /// Passes over all seam segments (a straightened seam can let its neighbour move too).
   std::size_t passes = 2;
+  /// Worker threads trying segments ahead of their turn (0: all available). Results do not
+  /// depend on it.
+  std::size_t threads = 0;
 };
 
 struct Seam_straightening_result {
@@ -46,9 +51,178 @@ struct Seam_straightening_result {
 };
 
 
+namespace internal {
+
+// The seams with one path between two junctions replaced by another.
+template <class SeamMap>
+struct Moved_seam_map {
+  using key_type = Edge_index;
+  using value_type = bool;
+  using reference = bool;
+  using category = boost::readable_property_map_tag;
+  SeamMap base;
+  const std::vector<Edge_index>* removed;  // sorted
+  const std::vector<Edge_index>* added;    // sorted
+  friend bool get(const Moved_seam_map& m, Edge_index e) {
+    if (std::binary_search(m.added->begin(), m.added->end(), e)) return true;
+    return get(m.base, e) && !std::binary_search(m.removed->begin(), m.removed->end(), e);
+  }
+};
+
+// Vertices on a seam of an edge map, found from the edges around them.
+template <class SeamMap>
+struct Seam_vertices_of {
+  using key_type = Vertex_index;
+  using value_type = bool;
+  using reference = bool;
+  using category = boost::readable_property_map_tag;
+  const Surface_mesh* mesh;
+  SeamMap seams;
+  friend bool get(const Seam_vertices_of& m, Vertex_index v) {
+    for (Halfedge_index h : CGAL::halfedges_around_target(m.mesh->halfedge(v), *m.mesh))
+      if (get(m.seams, m.mesh->edge(h))) return true;
+    return false;
+  }
+};
+
+// What trying to straighten one segment gave; `moved` with the two new pieces.
+struct Straightening_try {
+  bool counted = false;  // a segment between two different pieces, not hard
+  bool tried = false;    // a cheaper path was found and tested
+  bool moved = false;
+  bool retry = false;    // tried ahead and threw: to be tried again at its turn
+  std::size_t tests = 0;
+  double old_cost = 0, new_cost = 0;
+  std::vector<Halfedge_index> old_path, path;
+  Flattened_patch pieces[2];  // a's, then b's
+};
+
+// Tries one segment between pieces a and b on the given state (the seams, the piece of every
+// face, and the two pieces' flattenings), changing none of it.
+template <class Tester, class EdgeWeightMap, class HardSeamMap, class SeamMap>
+Straightening_try try_straightening(const Surface_mesh& mesh, SeamMap seams, const std::vector<int>& piece_of,
+                                    HardSeamMap hard, EdgeWeightMap weights,
+                                    const std::vector<Halfedge_index>& segment, int a, int b,
+                                    const Flattened_patch& piece_a, const Flattened_patch& piece_b,
+                                    const Tester& tester, const Seam_straightening_options& options) {
+  Straightening_try out;
+  auto piece_across = [&](Halfedge_index h) { return mesh.is_border(h) ? -1 : piece_of[mesh.face(h)]; };
+  // Still the seam it was when listed (an earlier move may have changed its pieces).
+  bool valid = true, is_hard = false;
+  for (Halfedge_index h : segment) {
+    valid = valid && get(seams, mesh.edge(h)) && piece_across(h) == a && piece_across(mesh.opposite(h)) == b;
+    is_hard = is_hard || get(hard, mesh.edge(h));
+  }
+  if (!valid || is_hard) return out;
+  out.counted = true;
+  const Vertex_index s = mesh.source(segment.front()), t = mesh.target(segment.back());
+  if (s == t) return out;
+  std::vector<Edge_index> old_edges;
+  for (Halfedge_index h : segment) {
+    old_edges.push_back(mesh.edge(h));
+    out.old_cost += get(weights, mesh.edge(h));
+  }
+  std::sort(old_edges.begin(), old_edges.end());
+  auto on_segment = [&](Edge_index e) { return std::binary_search(old_edges.begin(), old_edges.end(), e); };
+  // The corridor around the old path.
+  std::vector<Vertex_index> path_vertices{s};
+  for (Halfedge_index h : segment) path_vertices.push_back(mesh.target(h));
+  const std::vector<char> in_corridor = faces_near(mesh, path_vertices, options.corridor_rings);
+  auto in_region = [&](Halfedge_index h) {
+    if (mesh.is_border(h) || !in_corridor[mesh.face(h)]) return false;
+    const int p = piece_of[mesh.face(h)];
+    return p == a || p == b;
+  };
+  auto edge_allowed = [&](Edge_index e) {
+    const Halfedge_index h = mesh.halfedge(e);
+    return in_region(h) && in_region(mesh.opposite(h)) && (!get(seams, e) || on_segment(e));
+  };
+  // Through a vertex only if it is inside the two pieces and on no other seam.
+  auto vertex_allowed = [&](Vertex_index v) {
+    if (mesh.is_border(v)) return false;
+    for (Halfedge_index h : CGAL::halfedges_around_target(mesh.halfedge(v), mesh)) {
+      if (!in_region(h)) return false;
+      const Edge_index e = mesh.edge(h);
+      if (get(seams, e) && !on_segment(e)) return false;
+    }
+    return true;
+  };
+  const std::vector<Halfedge_index> path =
+      cheapest_path(mesh, s, t, edge_allowed, vertex_allowed, [&](Edge_index e) { return get(weights, e); });
+  if (path.empty()) return out;
+  for (Halfedge_index h : path) out.new_cost += get(weights, mesh.edge(h));
+  if (!(out.new_cost <= options.max_cost_ratio * out.old_cost)) return out;
+  out.tried = true;
+  // The seams with the path moved; then the two pieces' faces split along it.
+  std::vector<Edge_index> new_edges;
+  for (Halfedge_index h : path)
+    if (!mesh.is_border(mesh.edge(h))) new_edges.push_back(mesh.edge(h));  // as set_seam() does
+  std::sort(new_edges.begin(), new_edges.end());
+  const Moved_seam_map<SeamMap> moved_seams{seams, &old_edges, &new_edges};
+  const Seam_vertices_of<Moved_seam_map<SeamMap>> moved_seam_vertices{&mesh, moved_seams};
+  // The side of the new path that keeps piece a's name: the faces left of it (as a's faces
+  // were left of the old path).
+  std::vector<Face_index> region = piece_a.faces;
+  region.insert(region.end(), piece_b.faces.begin(), piece_b.faces.end());
+  std::sort(region.begin(), region.end());
+  std::vector<int> side(region.size(), -1);  // by position in `region`
+  auto side_of = [&](Face_index f) -> int& {
+    return side[std::lower_bound(region.begin(), region.end(), f) - region.begin()];
+  };
+  std::vector<std::vector<Face_index>> parts(2);
+  std::vector<Face_index> stack;
+  const Face_index seeds[2] = {mesh.face(path.front()), mesh.face(mesh.opposite(path.front()))};
+  for (int k = 0; k < 2; ++k) {
+    if (side_of(seeds[k]) >= 0) continue;
+    side_of(seeds[k]) = k;
+    stack.push_back(seeds[k]);
+    while (!stack.empty()) {
+      const Face_index f = stack.back();
+      stack.pop_back();
+      parts[k].push_back(f);
+      for (Halfedge_index h : CGAL::halfedges_around_face(mesh.halfedge(f), mesh)) {
+        if (get(moved_seams, mesh.edge(h)) || mesh.is_border(mesh.opposite(h))) continue;
+        const Face_index g = mesh.face(mesh.opposite(h));
+        if ((piece_of[g] == a || piece_of[g] == b) && side_of(g) < 0) {
+          side_of(g) = k;
+          stack.push_back(g);
+        }
+      }
+    }
+  }
+  if (parts[0].size() + parts[1].size() != region.size() || parts[1].empty()) return out;
+  for (int k = 0; k < 2; ++k) {
+    std::vector<Face_index>& part = parts[k];
+    std::sort(part.begin(), part.end());
+    const Patch_view view(mesh, moved_seams, moved_seam_vertices, part);
+    if (!view.is_disc()) return out;
+    // From the old layouts: each new piece is mostly its old self.
+    Developability_result test;
+    if constexpr (supports_warm_start<Tester>::value)
+      test = tester(view, options.test, joined_layout(view, k ? piece_b : piece_a, k ? &piece_a : &piece_b));
+    else
+      test = tester(view, options.test);
+    ++out.tests;
+    if (!test.passes) return out;
+    out.pieces[k] = make_flattened_patch(view, part, std::move(test));
+  }
+  out.moved = true;
+  out.old_path = segment;
+  out.path = path;
+  return out;
+}
+
+}  // namespace internal
+
 /// Straightens, in place, the seams between the pieces (a passing flattening each, cut from
 /// the mesh by exactly `seams`): see the file comment. Pieces keep their place in `pieces`;
 /// `hard` seams never move. `weights` is W per edge (the cost of a seam path).
+///
+/// Segments are decided in order, and tried ahead on the other threads (internal::
+/// Speculation) from a copy of the seams and of the piece of every face, taken after the last
+/// move: a move changes only its two pieces, so a try whose pieces have not moved since it
+/// was launched is what trying at its turn would give. The result does not depend on the
+/// number of threads.
 template <class Tester, class EdgeWeightMap, class HardSeamMap>
 Seam_straightening_result straighten_seams(const Surface_mesh& mesh, Seam_edge_map seams, Seam_vertex_map seam_vertices,
                                            HardSeamMap hard, EdgeWeightMap weights,
@@ -60,141 +234,119 @@ Seam_straightening_result straighten_seams(const Surface_mesh& mesh, Seam_edge_m
   for (std::size_t k = 0; k < pieces.size(); ++k)
     for (Face_index f : pieces[k].faces) piece_of[f] = static_cast<int>(k);
   auto piece_across = [&](Halfedge_index h) { return mesh.is_border(h) ? -1 : piece_of[mesh.face(h)]; };
+  struct Snapshot {  // what tries on other threads read instead of the state this thread edits
+    std::vector<int> piece_of;
+    std::vector<char> seams;
+  };
+  struct Ahead {
+    std::shared_ptr<internal::Speculative_job<internal::Straightening_try>> job;
+    int a = -1, b = -1;              // the pieces it tries
+    std::size_t launched_after = 0;  // moves before its launch
+  };
+  std::vector<std::size_t> moved_at(pieces.size(), 0);  // per piece: the move that last changed it
+  std::size_t moves = 0;
 
-  for (std::size_t pass = 0; pass < options.passes; ++pass) {
-    std::size_t moved_this_pass = 0;
-    const auto segments = extract_seam_segments(mesh, seams);
-    // How many segments each pair of pieces shares: a pair with one forms a disc together.
-    std::map<std::pair<int, int>, int> shared;
-    for (const auto& segment : segments) {
-      const int a = piece_across(segment.halfedges.front()), b = piece_across(mesh.opposite(segment.halfedges.front()));
-      if (a >= 0 && b >= 0) ++shared[{std::min(a, b), std::max(a, b)}];
+  internal::run_with_threads(options.threads, [&] {
+    for (std::size_t pass = 0; pass < options.passes; ++pass) {
+      std::size_t moved_this_pass = 0;
+      const auto segments = extract_seam_segments(mesh, seams);
+      // How many segments each pair of pieces shares: a pair with one forms a disc together.
+      std::map<std::pair<int, int>, int> shared;
+      for (const auto& segment : segments) {
+        const int a = piece_across(segment.halfedges.front()), b = piece_across(mesh.opposite(segment.halfedges.front()));
+        if (a >= 0 && b >= 0) ++shared[{std::min(a, b), std::max(a, b)}];
+      }
+      // Whether a segment is worth a try with the pieces on its sides now, and which.
+      auto pieces_to_try = [&](const std::vector<Halfedge_index>& halfedges, bool closed) {
+        const Halfedge_index h0 = halfedges.front();
+        const int a = piece_across(h0), b = piece_across(mesh.opposite(h0));
+        if (closed || a < 0 || b < 0 || a == b || shared[{std::min(a, b), std::max(a, b)}] != 1)
+          return std::pair(-1, -1);
+        return std::pair(a, b);
+      };
+      internal::Speculation speculation(options.threads != 1);
+      // Segments tried ahead, eight per thread (two threads, min of 3: Triceratops 42 ms with
+      // two, 33 with eight, 35 with sixteen; bear 116, 98, 99 ms; one thread 51 and 169 ms):
+      // most tries fail quickly, so a worker needs a few at hand.
+      const std::size_t window = speculation.parallel()
+                                     ? 8 * (options.threads == 0 ? internal::worker_count() : options.threads)
+                                     : 0;
+      std::shared_ptr<const Snapshot> snapshot;
+      std::vector<Ahead> ahead(segments.size());
+      auto launch = [&](std::size_t i) {
+        const auto [a, b] = pieces_to_try(segments[i].halfedges, segments[i].closed);
+        if (a < 0) return;
+        if (!snapshot) {
+          auto copy = std::make_shared<Snapshot>();
+          copy->piece_of = piece_of;
+          copy->seams.resize(mesh.number_of_edges());
+          for (Edge_index e : mesh.edges()) copy->seams[e] = seams[e];
+          snapshot = std::move(copy);
+        }
+        ahead[i].a = a;
+        ahead[i].b = b;
+        ahead[i].launched_after = moves;
+        ahead[i].job = std::make_shared<internal::Speculative_job<internal::Straightening_try>>(
+            [&, i, a = a, b = b, state = snapshot, piece_a = pieces[a], piece_b = pieces[b]](internal::Straightening_try& out) {
+              try {
+                const auto snapshot_seams = boost::make_iterator_property_map(
+                    state->seams.begin(), CGAL::get_initialized_edge_index_map(mesh));
+                out = internal::try_straightening(mesh, snapshot_seams, state->piece_of, hard, weights,
+                                                  segments[i].halfedges, a, b, piece_a, piece_b, tester, options);
+              } catch (...) {  // tried again at its turn, where the error is reported
+                out = internal::Straightening_try();
+                out.retry = true;
+              }
+            });
+        speculation.launch(ahead[i].job);
+      };
+      for (std::size_t i = 0; i < segments.size(); ++i) {
+        const auto [a, b] = pieces_to_try(segments[i].halfedges, segments[i].closed);
+        if (a < 0) continue;
+        for (std::size_t j = i + 1; j < segments.size() && j <= i + window; ++j)
+          if (!ahead[j].job) launch(j);
+        // A try launched ahead is the one at this turn if its pieces are these and have not
+        // moved since.
+        Ahead& mine = ahead[i];
+        const bool current = mine.job && mine.a == a && mine.b == b && moved_at[a] <= mine.launched_after &&
+                             moved_at[b] <= mine.launched_after;
+        internal::Straightening_try tried;
+        if (current) {
+          internal::Speculation::finish(*mine.job, [&] {
+            for (std::size_t j = i + 1; j < segments.size() && j <= i + window; ++j)
+              if (ahead[j].job && ahead[j].job->try_run()) return true;
+            return false;
+          });
+          tried = std::move(mine.job->result());
+        }
+        if (!current || tried.retry) {
+          if (mine.job) mine.job->cancel();
+          tried = internal::try_straightening(mesh, seams, piece_of, hard, weights, segments[i].halfedges, a, b,
+                                              pieces[a], pieces[b], tester, options);
+        }
+        if (pass == 0 && tried.counted) ++result.segments;
+        result.tried += tried.tried;
+        result.tests += tried.tests;
+        if (!tried.moved) continue;
+        for (Halfedge_index h : tried.old_path) set_seam(mesh, seams, seam_vertices, mesh.edge(h), false);
+        for (Halfedge_index h : tried.path) set_seam(mesh, seams, seam_vertices, mesh.edge(h), true);
+        for (Face_index f : tried.pieces[0].faces) piece_of[f] = a;
+        for (Face_index f : tried.pieces[1].faces) piece_of[f] = b;
+        pieces[a] = std::move(tried.pieces[0]);
+        pieces[b] = std::move(tried.pieces[1]);
+        ++moves;
+        moved_at[a] = moved_at[b] = moves;
+        snapshot.reset();  // tries launched from now on see the move
+        ++result.straightened;
+        ++moved_this_pass;
+        result.cost_before += tried.old_cost;
+        result.cost_after += tried.new_cost;
+      }
+      for (const Ahead& a : ahead)
+        if (a.job) a.job->cancel();
+      if (moved_this_pass == 0) break;
     }
-    for (const auto& segment : segments) {
-      const Halfedge_index h0 = segment.halfedges.front();
-      const int a = piece_across(h0), b = piece_across(mesh.opposite(h0));
-      if (segment.closed || a < 0 || b < 0 || a == b || shared[{std::min(a, b), std::max(a, b)}] != 1) continue;
-      // Still the seam it was when listed (an earlier move may have changed its pieces).
-      bool valid = true, is_hard = false;
-      for (Halfedge_index h : segment.halfedges) {
-        valid = valid && seams[mesh.edge(h)] && piece_across(h) == a && piece_across(mesh.opposite(h)) == b;
-        is_hard = is_hard || get(hard, mesh.edge(h));
-      }
-      if (!valid || is_hard) continue;
-      if (pass == 0) ++result.segments;
-      const Vertex_index s = mesh.source(h0), t = mesh.target(segment.halfedges.back());
-      if (s == t) continue;
-      std::vector<char> on_segment(mesh.number_of_edges(), 0);
-      double old_cost = 0;
-      for (Halfedge_index h : segment.halfedges) {
-        on_segment[mesh.edge(h)] = 1;
-        old_cost += get(weights, mesh.edge(h));
-      }
-      // The corridor around the old path.
-      std::vector<Vertex_index> path_vertices{s};
-      for (Halfedge_index h : segment.halfedges) path_vertices.push_back(mesh.target(h));
-      const std::vector<char> in_corridor = internal::faces_near(mesh, path_vertices, options.corridor_rings);
-      auto in_region = [&](Halfedge_index h) {
-        if (mesh.is_border(h) || !in_corridor[mesh.face(h)]) return false;
-        const int p = piece_of[mesh.face(h)];
-        return p == a || p == b;
-      };
-      auto edge_allowed = [&](Edge_index e) {
-        const Halfedge_index h = mesh.halfedge(e);
-        return in_region(h) && in_region(mesh.opposite(h)) && (!seams[e] || on_segment[e]);
-      };
-      // Through a vertex only if it is inside the two pieces and on no other seam.
-      auto vertex_allowed = [&](Vertex_index v) {
-        if (mesh.is_border(v)) return false;
-        for (Halfedge_index h : CGAL::halfedges_around_target(mesh.halfedge(v), mesh)) {
-          if (!in_region(h)) return false;
-          const Edge_index e = mesh.edge(h);
-          if (seams[e] && !on_segment[e]) return false;
-        }
-        return true;
-      };
-      const std::vector<Halfedge_index> path = internal::cheapest_path(
-          mesh, s, t, edge_allowed, vertex_allowed, [&](Edge_index e) { return get(weights, e); });
-      if (path.empty()) continue;
-      double new_cost = 0;
-      for (Halfedge_index h : path) new_cost += get(weights, mesh.edge(h));
-      if (!(new_cost <= options.max_cost_ratio * old_cost)) continue;
-      ++result.tried;
-      // Move the seam, then split the two pieces' faces along it.
-      for (Halfedge_index h : segment.halfedges) set_seam(mesh, seams, seam_vertices, mesh.edge(h), false);
-      for (Halfedge_index h : path) set_seam(mesh, seams, seam_vertices, mesh.edge(h), true);
-      auto undo = [&] {
-        for (Halfedge_index h : path) set_seam(mesh, seams, seam_vertices, mesh.edge(h), false);
-        for (Halfedge_index h : segment.halfedges) set_seam(mesh, seams, seam_vertices, mesh.edge(h), true);
-      };
-      // The side of the new path that keeps piece a's name: the faces left of it (as a's
-      // faces were left of the old path).
-      std::vector<Face_index> region = pieces[a].faces;
-      region.insert(region.end(), pieces[b].faces.begin(), pieces[b].faces.end());
-      std::vector<int> side(mesh.number_of_faces(), -1);
-      std::vector<Face_index> stack;
-      std::vector<std::vector<Face_index>> parts(2);
-      const Face_index seeds[2] = {mesh.face(path.front()), mesh.face(mesh.opposite(path.front()))};
-      for (int k = 0; k < 2; ++k) {
-        if (side[seeds[k]] >= 0) continue;
-        side[seeds[k]] = k;
-        stack.push_back(seeds[k]);
-        while (!stack.empty()) {
-          const Face_index f = stack.back();
-          stack.pop_back();
-          parts[k].push_back(f);
-          for (Halfedge_index h : CGAL::halfedges_around_face(mesh.halfedge(f), mesh)) {
-            if (seams[mesh.edge(h)] || mesh.is_border(mesh.opposite(h))) continue;
-            const Face_index g = mesh.face(mesh.opposite(h));
-            if (side[g] < 0 && (piece_of[g] == a || piece_of[g] == b)) {
-              side[g] = k;
-              stack.push_back(g);
-            }
-          }
-        }
-      }
-      if (parts[0].size() + parts[1].size() != region.size() || parts[1].empty()) {
-        undo();
-        continue;
-      }
-      std::vector<Flattened_patch> moved;
-      bool passes = true;
-      for (int k = 0; k < 2; ++k) {
-        std::vector<Face_index>& part = parts[k];
-        std::sort(part.begin(), part.end());
-        const Patch_view view(mesh, seams, seam_vertices, part);
-        if (!view.is_disc()) {
-          passes = false;
-          break;
-        }
-        // From the old layouts: each new piece is mostly its old self.
-        Developability_result test;
-        if constexpr (supports_warm_start<Tester>::value)
-          test = tester(view, options.test, internal::joined_layout(view, pieces[k ? b : a], &pieces[k ? a : b]));
-        else
-          test = tester(view, options.test);
-        ++result.tests;
-        if (!test.passes) {
-          passes = false;
-          break;
-        }
-        moved.push_back(make_flattened_patch(view, part, std::move(test)));
-      }
-      if (!passes) {
-        undo();
-        continue;
-      }
-      for (Face_index f : moved[0].faces) piece_of[f] = a;
-      for (Face_index f : moved[1].faces) piece_of[f] = b;
-      pieces[a] = std::move(moved[0]);
-      pieces[b] = std::move(moved[1]);
-      ++result.straightened;
-      ++moved_this_pass;
-      result.cost_before += old_cost;
-      result.cost_after += new_cost;
-    }
-    if (moved_this_pass == 0) break;
-  }
+  });
   sort_pieces(pieces);
   return result;
 }

@@ -381,7 +381,11 @@ int run(Command_line& cl) {
   auto seam_map = mesh.property_map<plushseg::Edge_index, bool>("e:seam").first;
   auto patch = mesh.add_property_map<plushseg::Face_index, std::size_t>("f:patch", 0).first;
   if (local) {
-    if (removal) straightened = plushseg::straighten_piece_seams(prepared, seams, pieces, cl.developable);
+    if (removal) {
+      plushseg::Seam_straightening_options straightening;
+      straightening.threads = cl.structural.threads;
+      straightened = plushseg::straighten_piece_seams(prepared, seams, pieces, cl.developable, straightening);
+    }
     plushseg::Final_flattening_options final_options;
     if (!removal) final_options.small_piece_faces = 0;  // local seams' pieces as they are, sewable
     final_options.threads = cl.structural.threads;
