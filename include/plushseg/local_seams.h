@@ -49,7 +49,7 @@ struct Local_seam_options {
   /// 529 with 100, 499 with 300, 498–500 with 600 to 2000; local seams on Triceratops take
   /// 0.20 s with 300 and 0.29 s with 2000.
   std::size_t even_chord_faces = 300;
-  /// Worker threads testing and splitting the patches of one round (0: all available).
+  /// Worker threads testing and splitting patches ahead of their turn (0: all available).
   /// Results do not depend on it.
   std::size_t threads = 0;
 };

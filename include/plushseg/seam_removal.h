@@ -546,21 +546,21 @@ void greedy_pass(Removal_state<Tester>& state, const Importance& importance,
         open.push_back(i);
       }
       std::vector<std::shared_ptr<Job>> jobs(open.size());
+      std::size_t launched = 0;  // jobs[0, launched) exist
       auto launch_up_to = [&](std::size_t end) {
-        for (std::size_t k = 0; k < std::min(end, open.size()); ++k)
-          if (!jobs[k]) {
-            const Removal_segment& s = segments[open[k]];  // copied: a job may outlive the list
-            const std::pair versions(state.version(s.piece_a), state.version(s.piece_b));
-            jobs[k] = std::make_shared<Job>([&state, edges = s.edges, a = s.piece_a, b = s.piece_b,
-                                             versions](Removal_evaluation& ev) {
-              try {
-                ev = state.evaluate_in_versions(edges, a, b, &versions);
-              } catch (...) {  // evaluated again at its turn, where the error is reported
-                ev.outdated = true;
-              }
-            });
-            speculation.launch(jobs[k]);
-          }
+        for (; launched < std::min(end, open.size()); ++launched) {
+          const Removal_segment& s = segments[open[launched]];  // copied: a job may outlive the list
+          const std::pair versions(state.version(s.piece_a), state.version(s.piece_b));
+          jobs[launched] = std::make_shared<Job>([&state, edges = s.edges, a = s.piece_a, b = s.piece_b,
+                                                  versions](Removal_evaluation& ev) {
+            try {
+              ev = state.evaluate_in_versions(edges, a, b, &versions);
+            } catch (...) {  // evaluated again at its turn, where the error is reported
+              ev.outdated = true;
+            }
+          });
+          speculation.launch(jobs[launched]);
+        }
       };
       bool removed = false;
       for (std::size_t k = 0; k < open.size() && !removed; ++k) {
