@@ -153,17 +153,20 @@ inline std::vector<Eigen::Vector2d> joined_layout(const Patch_view& view, const 
 }
 
 
-// A view of the seam maps with some seams removed, for testing a removal without editing the
-// maps (so that candidates can be evaluated in parallel).
+// A view of a seam map with some seams removed (and, optionally, others added), for testing a
+// change without editing the map (so that candidates can be evaluated in parallel).
+template <class SeamMap = Seam_edge_map>
 struct Seam_edge_overlay {
   using key_type = Edge_index;
   using value_type = bool;
   using reference = bool;
   using category = boost::readable_property_map_tag;
-  Seam_edge_map base;
-  const std::vector<Edge_index>* removed;  // sorted
+  SeamMap base;
+  const std::vector<Edge_index>* removed;          // sorted
+  const std::vector<Edge_index>* added = nullptr;  // sorted; none when null
   friend bool get(const Seam_edge_overlay& m, Edge_index e) {
-    return m.base[e] && !std::binary_search(m.removed->begin(), m.removed->end(), e);
+    if (m.added && std::binary_search(m.added->begin(), m.added->end(), e)) return true;
+    return get(m.base, e) && !std::binary_search(m.removed->begin(), m.removed->end(), e);
   }
 };
 struct Seam_vertex_overlay {
@@ -330,7 +333,7 @@ class Removal_state {
       }
     std::sort(changed.begin(), changed.end());
     changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
-    const internal::Seam_edge_overlay edge_map{seams_, &edges};
+    const internal::Seam_edge_overlay<> edge_map{seams_, &edges};
     const internal::Seam_vertex_overlay vertex_map{seam_vertices_, &changed};
     const Patch_view view(mesh_, edge_map, vertex_map, faces);
     if (!view.is_disc()) return ev;

@@ -53,22 +53,6 @@ struct Seam_straightening_result {
 
 namespace internal {
 
-// The seams with one path between two junctions replaced by another.
-template <class SeamMap>
-struct Moved_seam_map {
-  using key_type = Edge_index;
-  using value_type = bool;
-  using reference = bool;
-  using category = boost::readable_property_map_tag;
-  SeamMap base;
-  const std::vector<Edge_index>* removed;  // sorted
-  const std::vector<Edge_index>* added;    // sorted
-  friend bool get(const Moved_seam_map& m, Edge_index e) {
-    if (std::binary_search(m.added->begin(), m.added->end(), e)) return true;
-    return get(m.base, e) && !std::binary_search(m.removed->begin(), m.removed->end(), e);
-  }
-};
-
 // Vertices on a seam of an edge map, found from the edges around them.
 template <class SeamMap>
 struct Seam_vertices_of {
@@ -158,8 +142,9 @@ Straightening_try try_straightening(const Surface_mesh& mesh, SeamMap seams, con
   for (Halfedge_index h : path)
     if (!mesh.is_border(mesh.edge(h))) new_edges.push_back(mesh.edge(h));  // as set_seam() does
   std::sort(new_edges.begin(), new_edges.end());
-  const Moved_seam_map<SeamMap> moved_seams{seams, &old_edges, &new_edges};
-  const Seam_vertices_of<Moved_seam_map<SeamMap>> moved_seam_vertices{&mesh, moved_seams};
+  // The seams with the path moved.
+  const Seam_edge_overlay<SeamMap> moved_seams{seams, &old_edges, &new_edges};
+  const Seam_vertices_of<Seam_edge_overlay<SeamMap>> moved_seam_vertices{&mesh, moved_seams};
   // The side of the new path that keeps piece a's name: the faces left of it (as a's faces
   // were left of the old path).
   std::vector<Face_index> region = piece_a.faces;
