@@ -13,6 +13,7 @@ add_executable(plushseg_tests
   constraint_seams_test.cpp
   patches_and_seam_graph_test.cpp
   developability_test.cpp
+  piece_shape_test.cpp
   seam_removal_test.cpp
   simplification_test.cpp
   pattern_sheet_test.cpp
