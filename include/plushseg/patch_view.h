@@ -90,6 +90,17 @@ class Patch_view {
         boundary_[i][k] = get(seams, mesh.edge(h)) || mesh.is_border(mesh.opposite(h));
       }
     }
+    // One reading per edge: both sides of an edge take the flag read for the lower halfedge.
+    // The seams may change while the view is built (a test run ahead on another thread reads
+    // them as they are being cut, and is discarded then); two readings that disagree would
+    // leave an edge a boundary from one side only, around which the loops below never close.
+    for (std::size_t i = 0; i < faces_.size(); ++i)
+      for (int k = 0; k < 3; ++k) {
+        const Halfedge_index h = halfedges_[i][k], o = mesh.opposite(h);
+        if (mesh.is_border(o) || o < h) continue;
+        const int j = local_of[mesh.face(o)];
+        if (j >= 0) boundary_[j][corner_of(j, o)] = boundary_[i][k];
+      }
     // Wedges: the corners at a vertex joined across the interior edges around it (what
     // CGAL::Seam_mesh calls a vertex, found here without walking around every vertex).
     // Corner k of face i is 3i + k; wedges are numbered in the order of their first corner.
@@ -161,7 +172,8 @@ class Patch_view {
           loop.push_back(h);
           Halfedge_index g = mesh.next(h);
           int gi = fi, gk = (fk + 1) % 3;
-          while (!boundary_[gi][gk]) {
+          for (std::size_t turns = 0; !boundary_[gi][gk]; ++turns) {
+            if (turns > 3 * faces_.size()) throw Topology_error("Patch_view: a boundary loop does not close");
             g = mesh.next(mesh.opposite(g));
             gi = local_of[mesh.face(g)];
             gk = corner_of(gi, g);
