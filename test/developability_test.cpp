@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 using namespace plushseg;
 
@@ -87,6 +88,45 @@ TEST(PatchView, CountsWedgesLoopsAndEuler) {
   EXPECT_EQ(annulus.view().boundary_loops().size(), 2u);
   EXPECT_EQ(annulus.view().euler_characteristic(), 0);
   EXPECT_FALSE(annulus.view().is_disc());
+}
+
+namespace {
+
+// A seam map that reads one edge as a seam and not a seam in turn, as a map another thread is
+// writing may: what a test run ahead of its turn sees while a cut is applied.
+struct Flickering_seam_map {
+  using key_type = Edge_index;
+  using value_type = bool;
+  using reference = bool;
+  using category = boost::readable_property_map_tag;
+  Edge_index flickering;
+  std::shared_ptr<int> reads = std::make_shared<int>(0);
+};
+bool get(const Flickering_seam_map& map, Edge_index e) { return e == map.flickering && (*map.reads)++ % 2 == 0; }
+
+}  // namespace
+
+// Each edge is read once for both its sides: the view is of one state of the seams, and its
+// loops close (two readings that disagreed left a boundary with one side, which never closed).
+TEST(PatchView, AnEdgeReadTwiceDifferentlyStillGivesClosedLoops) {
+  Patch_fixture disc(flat_disc());
+  Edge_index inner;
+  for (Edge_index e : disc.mesh.edges())
+    if (!disc.mesh.is_border(disc.mesh.vertex(e, 0)) && !disc.mesh.is_border(disc.mesh.vertex(e, 1))) inner = e;
+  ASSERT_NE(inner, Edge_index());
+  const Flickering_seam_map seams{inner};
+  const Patch_view v(disc.mesh, seams, disc.seam_vertices, disc.all_faces());
+  EXPECT_GE(*seams.reads, 2);
+  // The rim, and the slit along the inner edge where the reading that counted saw a seam.
+  const std::size_t loops = v.boundary_loops().size();
+  ASSERT_TRUE(loops == 1 || loops == 2) << loops;
+  std::size_t halfedges = 0;
+  for (const auto& loop : v.boundary_loops()) {
+    ASSERT_FALSE(loop.empty());
+    EXPECT_EQ(disc.mesh.source(loop.front()), disc.mesh.target(loop.back()));
+    halfedges += loop.size();
+  }
+  EXPECT_EQ(halfedges, 14u + 2 * (loops - 1));
 }
 
 TEST(PatchView, ADartOpensAlongItsSlit) {
@@ -289,12 +329,25 @@ TEST(Developability, BoundIsSafeForArapOnCapsAndDataPatches) {
   EXPECT_GE(informative, 5);
 }
 
+namespace {
+
+// Triceratops through local seams with the default options, and its seam maps.
+struct Triceratops_local_seams {
+  Prepared_mesh mesh = load_mesh(test::data_path("triceratops.off"));
+  Structural_seams structural = generate_structural_seams(mesh);
+  Local_seam_result result = generate_developable_patches(mesh, structural);
+  Seam_edge_map seams = mesh.mesh.property_map<Edge_index, bool>("e:seam").first;
+  Seam_vertex_map seam_vertices = mesh.mesh.property_map<Vertex_index, bool>("v:seam").first;
+};
+
+}  // namespace
+
 TEST(LocalSeams, EveryPieceOfADataMeshPassesAndIsADisc) {
-  Prepared_mesh m = load_mesh(test::data_path("triceratops.off"));
-  Structural_seams structural = generate_structural_seams(m);
-  const Local_seam_result r = generate_developable_patches(m, structural);
-  const auto seams = m.mesh.property_map<Edge_index, bool>("e:seam").first;
-  const auto seam_vertices = m.mesh.property_map<Vertex_index, bool>("v:seam").first;
+  const Triceratops_local_seams t;
+  const Prepared_mesh& m = t.mesh;
+  const Local_seam_result& r = t.result;
+  const Seam_edge_map seams = t.seams;
+  const Seam_vertex_map seam_vertices = t.seam_vertices;
   std::size_t faces = 0;
   for (const Flattened_patch& p : r.patches) {
     EXPECT_LE(p.delta, 0.05);
@@ -303,7 +356,7 @@ TEST(LocalSeams, EveryPieceOfADataMeshPassesAndIsADisc) {
     faces += p.faces.size();
   }
   EXPECT_EQ(faces, m.mesh.number_of_faces());
-  EXPECT_GT(r.patches.size(), structural.extrema.size());
+  EXPECT_GT(r.patches.size(), t.structural.extrema.size());
   // The patches are exactly the components the grown seam set cuts out.
   std::vector<std::size_t> patch(m.mesh.number_of_faces());
   EXPECT_EQ(label_patches(m.mesh, seams, CGAL::make_property_map(patch)), r.patches.size());
@@ -382,6 +435,7 @@ TEST(LocalSeams, ALargePatchIsCutByAChordThatDividesIt) {
       break;
     }
   Local_seam_options options;
+  options.split = Split_method::isoline;  // straight cuts would halve it first
   const auto [cut, kind] = split_patch(view, field, f.weight, options);
   EXPECT_STREQ(kind, "chord");
   EXPECT_GE(smaller_share(view, cut), options.min_part_fraction);
@@ -391,6 +445,102 @@ TEST(LocalSeams, ALargePatchIsCutByAChordThatDividesIt) {
   const auto [nearest, nearest_kind] = split_patch(view, field, f.weight, options);
   EXPECT_STREQ(nearest_kind, "chord");
   EXPECT_LT(smaller_share(view, nearest), 0.01);
+}
+
+// A straight cut across a flat rectangle's layout: the best-shaped parts are its two halves,
+// cut along the grid column in the middle, not a zigzag around it.
+TEST(LocalSeams, AStraightCutHalvesAFlatRectangleAlongAColumn) {
+  Surface_mesh grid;
+  CGAL::make_grid(8, 2, grid, [](std::size_t i, std::size_t j) { return Point_3(double(i), double(j), 0); }, true);
+  Patch_fixture f(std::move(grid));
+  const Patch_view view = f.view();
+  std::vector<Eigen::Vector2d> layout;
+  for (std::size_t w = 0; w < view.number_of_wedges(); ++w) layout.emplace_back(view.point(w).x(), view.point(w).y());
+  const std::vector<Edge_index> cut = internal::best_shaped_cut(view, layout, Compact_shape{}, 1);
+  ASSERT_EQ(cut.size(), 2u);  // the column x = 4, two unit edges
+  for (Edge_index e : cut)
+    for (int k = 0; k < 2; ++k) EXPECT_EQ(f.mesh.point(f.mesh.vertex(e, k)).x(), 4.0);
+  const auto parts = internal::parts_after_cut(view, cut);
+  ASSERT_EQ(parts.size(), 2u);
+  EXPECT_EQ(parts[0].size(), parts[1].size());
+  for (const auto& part : parts) {
+    std::vector<char> in(view.number_of_faces(), 0);
+    for (int g : part) in[g] = 1;
+    const Piece_shape shape = internal::part_shape(view, layout, in);
+    EXPECT_NEAR(shape.solidity, 1, 1e-12);
+    EXPECT_NEAR(shape.outline_ratio, 1, 1e-12);
+  }
+}
+
+// A cone flattens exactly once it is slit from its apex to its rim: one dart, and no other
+// cut. Without darts it must be cut into several pieces.
+TEST(LocalSeams, ADartToTheApexLetsAConePass) {
+  auto cone = [] {
+    return test::polar_patch(6, 24, [](double s, double t) { return Point_3(s * std::cos(t), s * std::sin(t), s); },
+                             true, false);
+  };
+  Patch_fixture with(cone());
+  Local_seam_options options;
+  const Local_seam_result darted =
+      generate_local_seams(with.mesh, with.seams, with.seam_vertices, with.weight, Arap_tester{}, options);
+  ASSERT_EQ(darted.patches.size(), 1u);
+  EXPECT_EQ(darted.darts, 1u);
+  EXPECT_LT(darted.patches.front().delta, 1e-6);
+  std::size_t slit = 0;
+  for (Edge_index e : with.mesh.edges()) slit += with.seams[e];
+  EXPECT_EQ(slit, 6u);  // apex to rim along one ruling
+  Patch_fixture without(cone());
+  options.max_darts = 0;
+  const Local_seam_result cut =
+      generate_local_seams(without.mesh, without.seams, without.seam_vertices, without.weight, Arap_tester{}, options);
+  EXPECT_GE(cut.patches.size(), 2u);
+  EXPECT_EQ(cut.darts, 0u);
+}
+
+// Peeling a hemisphere with straight cuts leaves fewer pieces than isolines, and convex ones.
+TEST(LocalSeams, StraightCutsPeelAHemisphereIntoFewerConvexPieces) {
+  auto shapes = [](Split_method split, std::size_t& count) {
+    Patch_fixture p(hemisphere(20, 48));
+    Local_seam_options options;
+    options.split = split;
+    options.max_darts = 0;
+    const Local_seam_result local =
+        generate_local_seams(p.mesh, p.seams, p.seam_vertices, p.weight, Arap_tester{}, options);
+    count = local.patches.size();
+    std::vector<Piece_shape> shape;
+    std::vector<double> area;
+    for (const Flattened_patch& fp : local.patches) {
+      EXPECT_LE(fp.delta, 0.05);
+      shape.push_back(measure_piece_shape(Patch_view(p.mesh, p.seams, p.seam_vertices, fp.faces), fp.uv));
+      area.push_back(fp.area);
+    }
+    return summarize_piece_shapes(shape, area);
+  };
+  std::size_t straight_count = 0, isoline_count = 0;
+  const Piece_shape_summary straight = shapes(Split_method::straight, straight_count);
+  const Piece_shape_summary isoline = shapes(Split_method::isoline, isoline_count);
+  EXPECT_LT(straight_count, isoline_count);
+  EXPECT_GT(straight.solidity_mean, 0.85);
+  EXPECT_GT(straight.solidity_mean, isoline.solidity_mean);
+  EXPECT_LT(straight.outline_ratio_mean, 1.1);
+}
+
+// A cut that ends on the outline of a piece that already passed splits one of its seam sides
+// in two; that piece is tested again, so that on the final seams every piece's layout still
+// holds every side near its 3D length (the tester's springs aim at 0.2 %, but a layout that
+// passes on δ when its iterations run out is not held to that). Measured on triceratops: at
+// most 0.71 % with the second test, 6.3 % without it.
+TEST(LocalSeams, EveryPieceKeepsItsSeamSidesAtLengthOnTheFinalSeams) {
+  const Triceratops_local_seams t;
+  EXPECT_GT(t.result.darts, 0u);
+  EXPECT_GT(t.result.straight_splits, 0u);
+  double worst = 0;
+  for (const Flattened_patch& p : t.result.patches) {
+    const Patch_view view(t.mesh.mesh, t.seams, t.seam_vertices, p.faces);
+    ASSERT_EQ(view.number_of_wedges(), p.uv.size());
+    worst = std::max(worst, worst_run_error(boundary_run_targets(view), p.uv));
+  }
+  EXPECT_LT(worst, 0.01);
 }
 
 // Tries run ahead on other threads (seam_straightening.h) give the serial moves exactly.
@@ -426,7 +576,13 @@ TEST(SeamStraightening, SameForAnyThreadCount) {
   EXPECT_EQ(differ, 0u);
 }
 
-TEST(SeamStraightening, PiecesStayAPassingPartitionAndSeamsGetCheaper) {
+namespace {
+
+// Triceratops through seam removal, then straightened with `objective`; checks that the pieces
+// stay a partition of passing discs and that hard seams stay, and returns what straightening
+// did (with the seams' W before and after in `weight_before` / `weight_after`).
+Seam_straightening_result straighten_triceratops(Seam_path_objective objective, double& weight_before,
+                                                 double& weight_after) {
   Prepared_mesh prepared = load_mesh(test::data_path("triceratops.off"));
   Structural_seams structural = generate_structural_seams(prepared);
   Developable_patch_options options;
@@ -443,15 +599,16 @@ TEST(SeamStraightening, PiecesStayAPassingPartitionAndSeamsGetCheaper) {
     return w;
   };
   const std::size_t count = pieces.size();
-  const double before = total_weight();
+  weight_before = total_weight();
   std::vector<Edge_index> hard_edges;
   for (Edge_index e : mesh.edges())
     if (hard[e]) hard_edges.push_back(e);
-  const Seam_straightening_result r = straighten_piece_seams(prepared, structural, pieces, options);
+  Seam_straightening_options straightening;
+  straightening.objective = objective;
+  const Seam_straightening_result r = straighten_piece_seams(prepared, structural, pieces, options, straightening);
+  weight_after = total_weight();
   EXPECT_GT(r.straightened, 0u);
   EXPECT_LE(r.straightened, r.tried);
-  EXPECT_LT(r.cost_after, r.cost_before);
-  EXPECT_NEAR(total_weight(), before - (r.cost_before - r.cost_after), 1e-9 * before);
   EXPECT_EQ(pieces.size(), count);
   for (Edge_index e : hard_edges) EXPECT_TRUE(seams[e]);
   // Every face in exactly one piece; every piece a disc that passes h.
@@ -465,4 +622,28 @@ TEST(SeamStraightening, PiecesStayAPassingPartitionAndSeamsGetCheaper) {
   EXPECT_EQ(check.self_overlapping_pieces, 0u);
   EXPECT_LE(check.worst_delta, options.local.test.threshold);
   for (const Flattened_patch& p : pieces) EXPECT_TRUE(Patch_view(mesh, seams, seam_vertices, p.faces).is_disc());
+  return r;
+}
+
+}  // namespace
+
+TEST(SeamStraightening, CheapestPathsKeepAPassingPartitionAndSeamsGetCheaper) {
+  double before = 0, after = 0;
+  const Seam_straightening_result r = straighten_triceratops(Seam_path_objective::cheapest, before, after);
+  EXPECT_LT(r.cost_after, r.cost_before);
+  EXPECT_NEAR(after, before - (r.cost_before - r.cost_after), 1e-9 * before);
+}
+
+// The default re-traces each segment near its own smoothed curve: the moved seams zigzag less
+// (length over smoothed length, the evaluator's jaggedness; each moved segment gains at least
+// min_roughness_gain).
+TEST(SeamStraightening, SmoothPathsKeepAPassingPartitionAndZigzagLess) {
+  double before = 0, after = 0;
+  const Seam_straightening_result r = straighten_triceratops(Seam_path_objective::smooth, before, after);
+  ASSERT_GT(r.smoothed_length_before, 0);
+  ASSERT_GT(r.smoothed_length_after, 0);
+  const double rough_before = r.length_before / r.smoothed_length_before;
+  const double rough_after = r.length_after / r.smoothed_length_after;
+  EXPECT_LT(rough_after, rough_before);
+  EXPECT_NEAR(after, before - (r.cost_before - r.cost_after), 1e-9 * before);
 }

@@ -67,3 +67,43 @@ TEST(SeamGraph, DartsAndJunctions) {
   segments = extract_seam_segments(capsule, seams);
   EXPECT_EQ(segments.size(), 2u);
 }
+
+// Paths of S that run side by side leave a sliver between them; it is merged into a neighbour
+// across the removable seam it shares. A patch that is thick stays, and so do hard seams.
+TEST(Patches, ASliverBetweenTwoSeamsIsMergedAcrossOne) {
+  for (int hard_lines = 0; hard_lines < 3; ++hard_lines) {
+    SCOPED_TRACE(hard_lines);
+    Surface_mesh grid;
+    CGAL::make_grid(20, 20, grid, [](std::size_t i, std::size_t j) { return Point_3(double(i), double(j), 0); }, true);
+    auto seams = grid.add_property_map<Edge_index, bool>("e:seam", false).first;
+    auto seam_vertices = grid.add_property_map<Vertex_index, bool>("v:seam", false).first;
+    auto hard = grid.add_property_map<Edge_index, bool>("e:hard_seam", false).first;
+    // Columns x = 5 and x = 6: a sliver one cell wide between two thick patches.
+    mark(grid, seams, [](const Point_3& p) { return p.x() == 5; });
+    mark(grid, seams, [](const Point_3& p) { return p.x() == 6; });
+    if (hard_lines >= 1) mark(grid, hard, [](const Point_3& p) { return p.x() == 5; });
+    if (hard_lines >= 2) mark(grid, hard, [](const Point_3& p) { return p.x() == 6; });
+    update_seam_vertices(grid, seams, seam_vertices);
+    std::vector<std::size_t> patch(grid.number_of_faces());
+    ASSERT_EQ(label_patches(grid, seams, CGAL::make_property_map(patch)), 3u);
+    const std::size_t removed = merge_sliver_patches(grid, seams, seam_vertices, hard);
+    EXPECT_EQ(removed, hard_lines < 2 ? 20u : 0u);
+    EXPECT_EQ(label_patches(grid, seams, CGAL::make_property_map(patch)), hard_lines < 2 ? 2u : 3u);
+    std::size_t left = 0, right = 0;
+    for (Edge_index e : grid.edges()) {
+      if (!seams[e]) continue;
+      const double x = grid.point(grid.vertex(e, 0)).x();
+      (x == 5 ? left : right) += 1;
+      EXPECT_TRUE(x == 5 || x == 6);
+    }
+    // The sliver shares as much with either side; the lower patch takes it, unless that seam
+    // is hard.
+    EXPECT_EQ(left, hard_lines == 0 ? 0u : 20u);
+    EXPECT_EQ(right, hard_lines == 1 ? 0u : 20u);
+    for (Vertex_index v : grid.vertices()) {
+      bool any = false;
+      for (Halfedge_index h : CGAL::halfedges_around_target(grid.halfedge(v), grid)) any = any || seams[grid.edge(h)];
+      EXPECT_EQ(seam_vertices[v], any);
+    }
+  }
+}

@@ -20,18 +20,29 @@ struct Pipeline_run {
   std::size_t local_tests = 0;
 };
 
-Pipeline_run run_pipeline(Prepared_mesh prepared, Strategy_kind strategy = Strategy_kind::smallest,
-                 std::size_t threads = 0, Structural_seam_options structural = {}) {
+// The paper's method: local seams along isolines without darts, removal that weighs no shape.
+void as_in_the_paper(Developable_patch_options& patches, Seam_removal_pipeline_options& removal) {
+  patches.local.split = Split_method::isoline;
+  patches.local.max_darts = 0;
+  patches.merge_slivers = false;
+  removal.removal.shape_budget = std::numeric_limits<double>::infinity();
+  removal.shape.min_solidity = 0;
+  removal.shape.max_outline_ratio = std::numeric_limits<double>::infinity();
+}
+
+Pipeline_run run_pipeline(Prepared_mesh prepared, Strategy_kind strategy = Strategy_kind::compact,
+                          std::size_t threads = 0, Structural_seam_options structural = {}, bool paper = false) {
   Pipeline_run r;
   r.prepared = std::move(prepared);
   structural.threads = threads;
   Structural_seams s = generate_structural_seams(r.prepared, structural);
   Developable_patch_options patch_options;
   patch_options.local.threads = threads;
+  Seam_removal_pipeline_options options;
+  if (paper) as_in_the_paper(patch_options, options);
   Local_seam_result local = generate_developable_patches(r.prepared, s, patch_options);
   r.local_pieces = local.patches.size();
   r.local_tests = local.tests;
-  Seam_removal_pipeline_options options;
   options.strategy = strategy;
   options.removal.threads = threads;
   r.removal = remove_unneeded_seams(r.prepared, s, std::move(local), patch_options, options);
@@ -86,23 +97,29 @@ TEST(SeamRemoval, ACapsuleAndARoundedCubeEndWithAFewPieces) {
   for (int shape = 0; shape < 2; ++shape) {
     const Surface_mesh mesh = shape == 0 ? test::capsule(0.15, 0.45, 32, 24, 10)
                                          : test::rounded_cube(0.5, 0.25, 12);
-    const Pipeline_run greedy = run_pipeline(prepare_mesh(test::soup_of(mesh)), Strategy_kind::greedy);
-    const Pipeline_run smallest = run_pipeline(prepare_mesh(test::soup_of(mesh)), Strategy_kind::smallest);
     SCOPED_TRACE(shape == 0 ? "capsule" : "rounded cube");
+    // As in the paper: over-segmented by isolines, then pruned.
+    const Pipeline_run greedy = run_pipeline(prepare_mesh(test::soup_of(mesh)), Strategy_kind::greedy, 0, {}, true);
+    const Pipeline_run smallest = run_pipeline(prepare_mesh(test::soup_of(mesh)), Strategy_kind::smallest, 0, {}, true);
     expect_valid_pieces(greedy);
     expect_valid_pieces(smallest);
-    EXPECT_GT(greedy.local_pieces, 10u);  // over-segmented before removal
+    EXPECT_GT(greedy.local_pieces, 10u);
     EXPECT_GE(smallest.removal.pieces.size(), 2u);
     EXPECT_LE(smallest.removal.pieces.size(), shape == 0 ? 6u : 10u);
     EXPECT_LE(greedy.removal.pieces.size(), shape == 0 ? 8u : 12u);
     EXPECT_LT(smallest.removal.segments_after, smallest.removal.segments_before);
+    // The defaults: straight peeled cuts and darts need few pieces before any removal.
+    const Pipeline_run compact = run_pipeline(prepare_mesh(test::soup_of(mesh)));
+    expect_valid_pieces(compact);
+    EXPECT_LE(compact.local_pieces, greedy.local_pieces);
+    EXPECT_LE(compact.removal.pieces.size(), shape == 0 ? 8u : 12u);
   }
 }
 
 TEST(SeamRemoval, RemovalNeverBreaksTheTesterOnADataMesh) {
   const Pipeline_run r = run_pipeline(load_mesh(test::data_path("triceratops.off")));
   expect_valid_pieces(r);
-  EXPECT_LT(r.removal.pieces.size(), r.local_pieces / 3);
+  EXPECT_LT(r.removal.pieces.size(), r.local_pieces / 2);
   EXPECT_GT(r.removal.removed_segments, 0u);
   // Merges containing one that clearly failed are refused without a flattening.
   EXPECT_GT(r.removal.rejected_containing_failure, 0u);
@@ -161,8 +178,9 @@ TEST(SeamRemoval, AMergeContainingAClearFailureIsRefusedUntested) {
   const auto weights = grid.mesh.add_property_map<Edge_index, double>("e:weight", 1.0).first;
   const Arap_tester tester;
   const Seam_removal_options options;  // h = 0.05, margin 2
-  Removal_state<Arap_tester> state(grid.mesh, grid.seams, grid.seam_vertices, hard, weights, grid.pieces,
-                                   tester, options);
+  // Shape is not what this is about: any merged piece is as good as another.
+  Removal_state<Arap_tester, Any_shape> state(grid.mesh, grid.seams, grid.seam_vertices, hard, weights,
+                                              grid.pieces, tester, options);
   const std::vector<Edge_index> zero_one = grid.shared(0, 1);
   ASSERT_GT(zero_one.size(), 1u);
   const Removal_evaluation early = state.evaluate(zero_one, 0, 1);
@@ -200,10 +218,75 @@ TEST(SeamRemoval, AMergeContainingAClearFailureIsRefusedUntested) {
   EXPECT_TRUE(three.passes);
 }
 
+// Two quadrants side by side make a rectangle; a third makes an L, developable but with a
+// shape defect of ¾ (1 − (6/7) / (8 / (6 + √2))) ≈ 0.154 of the unit square: over the default
+// budget (0.01), inside an infinite one; and under a floor of 0.9 it is refused unless it
+// absorbs a scrap.
+TEST(SeamRemoval, TheShapeBudgetAndFloorRefuseAnArmButTakeAScrap) {
+  const double l_quality = (6.0 / 7) / (8 / (6 + std::sqrt(2.0)));
+  auto bottom_half = [](Removal_state<Arap_tester>& state, const Quadrants& grid) {
+    const Piece_shape predicted = state.predicted_shape(0, 1, grid.shared(0, 1));
+    EXPECT_NEAR(predicted.solidity, 1, 1e-9);
+    EXPECT_NEAR(predicted.outline_ratio, 1, 1e-9);
+    EXPECT_NEAR(state.defect_change(0, 1, predicted), 0, 1e-9);
+    Removal_evaluation rectangle = state.evaluate(grid.shared(0, 1), 0, 1);
+    ASSERT_TRUE(rectangle.passes);
+    EXPECT_NEAR(rectangle.shape.solidity, 1, 1e-6);
+    state.apply(grid.shared(0, 1), 0, 1, std::move(rectangle));
+  };
+  const Arap_tester tester;
+  for (int run = 0; run < 4; ++run) {
+    SCOPED_TRACE(run);
+    Quadrants grid(8);
+    const auto hard = grid.mesh.add_property_map<Edge_index, bool>("e:hard_seam", false).first;
+    const auto weights = grid.mesh.add_property_map<Edge_index, double>("e:weight", 1.0).first;
+    Seam_removal_options options;
+    Compact_shape shape;
+    if (run >= 1) options.shape_budget = std::numeric_limits<double>::infinity();
+    if (run >= 2) shape.min_solidity = 0.9;
+    if (run == 3) options.small_piece_area = 0.3;  // a quadrant is a scrap
+    Removal_state<Arap_tester> state(grid.mesh, grid.seams, grid.seam_vertices, hard, weights, grid.pieces, tester,
+                                     options, shape);
+    bottom_half(state, grid);
+    const Piece_shape predicted = state.predicted_shape(0, 2, grid.shared(0, 2));
+    EXPECT_NEAR(predicted.solidity, 6.0 / 7, 1e-6);
+    EXPECT_NEAR(state.defect_change(0, 2, predicted), 0.75 * (1 - l_quality), 1e-6);
+    const Removal_evaluation l = state.evaluate(grid.shared(0, 2), 0, 2);
+    EXPECT_NEAR(l.shape.solidity, 6.0 / 7, 1e-3);
+    EXPECT_EQ(l.passes, run == 1 || run == 3);
+    EXPECT_EQ(l.shape_refused, run == 0 || run == 2);
+    // Refused on the layouts side by side, without a flattening: over twice the budget, or
+    // under the floor.
+    EXPECT_EQ(l.flattened, run == 1 || run == 3);
+    // A last try ignores shape.
+    EXPECT_TRUE(state.evaluate(grid.shared(0, 2), 0, 2, /*cold_retry=*/true).passes);
+  }
+}
+
+// Pieces narrower than min_piece_width are absorbed like scraps: the four quadrants, half a
+// unit wide, merge until the piece is wide enough, into the whole square.
+TEST(SeamRemoval, NarrowPiecesAreAbsorbed) {
+  for (const double min_width : {0.4, 0.6}) {
+    Quadrants grid(8);
+    const auto hard = grid.mesh.add_property_map<Edge_index, bool>("e:hard_seam", false).first;
+    const auto weights = grid.mesh.add_property_map<Edge_index, double>("e:weight", 1.0).first;
+    Seam_removal_options options;
+    options.min_piece_width = min_width;
+    Removal_state<Arap_tester> state(grid.mesh, grid.seams, grid.seam_vertices, hard, weights, grid.pieces,
+                                     Arap_tester{}, options);
+    EXPECT_NEAR(state.width(0), 0.5, 1e-9);
+    Seam_removal_result result;
+    internal::absorb_small_pieces(state, Mean_unnaturalness{}, options, result);
+    const std::vector<Flattened_patch> pieces = state.take_pieces();
+    EXPECT_EQ(pieces.size(), min_width < 0.5 ? 4u : 1u) << min_width;
+    EXPECT_EQ(result.absorbed_small, min_width < 0.5 ? 0u : 3u);
+  }
+}
+
 TEST(SeamRemoval, HardSeamsSurvive) {
   Structural_seam_options options;
   options.seam_chains = {{0, 1500}, {200, 2500}};
-  const Pipeline_run r = run_pipeline(load_mesh(test::data_path("triceratops.off")), Strategy_kind::smallest,
+  const Pipeline_run r = run_pipeline(load_mesh(test::data_path("triceratops.off")), Strategy_kind::compact,
                              0, options);
   const Surface_mesh& mesh = r.prepared.mesh;
   const auto hard = mesh.property_map<Edge_index, bool>("e:hard_seam").first;
@@ -221,8 +304,8 @@ TEST(SeamRemoval, HardSeamsSurvive) {
 
 TEST(SeamRemoval, SameForAnyThreadCountAndNumbering) {
   const Polygon_soup soup = read_polygon_soup_file(test::data_path("cow.off"));
-  const Pipeline_run one = run_pipeline(prepare_mesh(soup), Strategy_kind::smallest, 1);
-  const Pipeline_run two = run_pipeline(prepare_mesh(soup), Strategy_kind::smallest, 2);
+  const Pipeline_run one = run_pipeline(prepare_mesh(soup), Strategy_kind::compact, 1);
+  const Pipeline_run two = run_pipeline(prepare_mesh(soup), Strategy_kind::compact, 2);
   EXPECT_EQ(one.local_pieces, two.local_pieces);
   EXPECT_EQ(one.local_tests, two.local_tests);
   EXPECT_EQ(pieces_by_input_face(one), pieces_by_input_face(two));
@@ -240,7 +323,7 @@ TEST(SeamRemoval, SameForAnyThreadCountAndNumbering) {
     renumbered.polygons[nf - 1 - f] = soup.polygons[f];
     for (std::size_t& v : renumbered.polygons[nf - 1 - f]) v = to_new[v];
   }
-  const Pipeline_run other = run_pipeline(prepare_mesh(renumbered), Strategy_kind::smallest, 2);
+  const Pipeline_run other = run_pipeline(prepare_mesh(renumbered), Strategy_kind::compact, 2);
   EXPECT_EQ(pieces_by_input_face(other, face_old), pieces_by_input_face(one));
 }
 

@@ -45,8 +45,11 @@ struct Final_flattening_options {
   std::size_t max_split_rounds = 12;
   /// finalize_pieces(): how the split parts are tested and split further.
   Local_seam_options local;
-  /// absorb_small_final_pieces(): pieces with fewer faces are merged into a neighbour.
+  /// absorb_small_final_pieces(): pieces with fewer faces are merged into a neighbour; so are
+  /// pieces under Seam_removal_options::small_piece_area of the surface, and pieces narrower
+  /// than min_piece_width (the layouts' units; 0: any width).
   std::size_t small_piece_faces = 10;
+  double min_piece_width = 0;
   /// Worker threads, one piece each (0: all available). Results do not depend on it.
   std::size_t threads = 0;
 };
@@ -263,8 +266,12 @@ std::size_t absorb_small_final_pieces(const Surface_mesh& mesh, Seam_edge_map se
                                       HardSeamMap hard, EdgeWeightMap weights, std::vector<Flattened_patch>& pieces,
                                       const Tester& tester, const Final_flattening_options& options,
                                       Final_flattening_result& result) {
-  bool any_small = false;
-  for (const Flattened_patch& p : pieces) any_small = any_small || p.faces.size() < options.small_piece_faces;
+  double total_area = 0;
+  for (const Flattened_patch& p : pieces) total_area += p.area;
+  bool any_small = options.min_piece_width > 0;  // known only once measured
+  for (const Flattened_patch& p : pieces)
+    any_small = any_small || p.faces.size() < options.small_piece_faces ||
+                p.area < Seam_removal_options().small_piece_area * total_area;
   if (!any_small) return 0;
   const std::vector<Flattened_patch> before = pieces;
   std::vector<Edge_index> seam_edges;
@@ -273,6 +280,7 @@ std::size_t absorb_small_final_pieces(const Surface_mesh& mesh, Seam_edge_map se
   Seam_removal_options removal;
   removal.test = options.test;
   removal.small_piece_faces = options.small_piece_faces;
+  removal.min_piece_width = options.min_piece_width;
   removal.threads = options.threads;
   Removal_state<Tester> state(mesh, seams, seam_vertices, hard, weights, std::move(pieces), tester, removal);
   Seam_removal_result merged;
@@ -293,19 +301,26 @@ std::size_t absorb_small_final_pieces(const Surface_mesh& mesh, Seam_edge_map se
 }
 
 /// What the pieces a user will cut must be, checked on the final layouts: no flipped face, no
-/// piece whose outline crosses itself, both sides of every seam of one length.
+/// piece whose outline crosses itself, both sides of every seam of one length; and what they
+/// look like: every piece's shape (piece_shape.h, the narrowest neck or strip included, in the
+/// layouts' units).
 struct Pattern_check {
   std::size_t flipped_faces = 0;
   std::size_t self_overlapping_pieces = 0;
   double worst_seam_mismatch = 0;  ///< max over seam segments of |L₁ − L₂| / mean
   double worst_delta = 0;
+  std::vector<Piece_shape> shapes;  ///< one per piece
+  Piece_shape_summary shape;        ///< weighted by the pieces' 3D areas
 };
 
 inline Pattern_check check_patterns(const Surface_mesh& mesh, Seam_edge_map seams, Seam_vertex_map seam_vertices,
                                     const std::vector<Flattened_patch>& pieces) {
   Pattern_check check;
+  std::vector<double> areas;
   for (const Flattened_patch& p : pieces) {
     const Patch_view view(mesh, seams, seam_vertices, p.faces);
+    check.shapes.push_back(measure_piece_shape(view, p.uv, std::numeric_limits<double>::infinity(), true));
+    areas.push_back(p.area);
     for (std::size_t f = 0; f < view.number_of_faces(); ++f) {
       const auto& w = view.wedges(f);
       const Eigen::Vector2d a = p.uv[w[1]] - p.uv[w[0]], b = p.uv[w[2]] - p.uv[w[0]];
@@ -316,6 +331,7 @@ inline Pattern_check check_patterns(const Surface_mesh& mesh, Seam_edge_map seam
   }
   const std::vector<double> length = internal::boundary_lengths(mesh, seams, seam_vertices, pieces);
   check.worst_seam_mismatch = internal::worst_seam_mismatch(mesh, seams, length);
+  check.shape = summarize_piece_shapes(check.shapes, areas);
   return check;
 }
 

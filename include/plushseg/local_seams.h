@@ -1,22 +1,33 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 //
 // Stage 7 of DESIGN.md: local seams (paper §3.2). Every patch is tested; one that fails is
-// split in two along an isoline of its per-face area change, snapped to mesh edges and chosen
-// so that both parts are connected discs of useful size; the parts are tested in turn, until
-// every patch passes. Where no isoline gives such a split, a chord through the most distorted
-// face (a path from boundary to boundary, which always cuts a disc into two discs) is used,
-// and where even that fails, the patch is split into two connected halves grown from two far
-// faces. Each split makes both parts smaller, and a single triangle flattens exactly, so the
-// loop ends.
+// first given darts where its distortion sits at a few cone-like vertices (a slit from the
+// boundary to each relieves it, as pattern makers do), and otherwise cut in two. The paper cuts
+// along an isoline of the area change; such cuts follow the noise of the distortion and leave
+// ring-shaped and ragged parts. By default a failing patch is cut instead by a straight line
+// across its flattened layout, parallel to the layout's major axis (a strip loses distortion
+// with the square of its width, and barely with its length), re-traced along the line; where
+// one side passes, the line moves across to let it grow as large as the test allows (peeling
+// the largest piece that passes), and the rest is cut again in turn. A straight cut of a convex
+// piece leaves two convex pieces, so the pieces stay compact and smooth-edged. Where no such
+// cut works, the isoline, then a chord through the most distorted face (a path from boundary
+// to boundary, which always cuts a disc into two discs), then two connected halves grown from
+// two far faces are used. Each split makes both parts smaller, and a single triangle flattens
+// exactly, so the loop ends.
 #pragma once
 
 #include <plushseg/developability.h>
 #include <plushseg/internal/cheapest_path.h>
 #include <plushseg/internal/graph_search.h>
 #include <plushseg/internal/parallel.h>
+#include <plushseg/internal/patch_cuts.h>
+#include <plushseg/internal/seam_overlay.h>
 #include <plushseg/internal/speculation.h>
 #include <plushseg/patches.h>
+#include <plushseg/piece_shape.h>
 #include <plushseg/progress.h>
+
+#include <boost/property_map/function_property_map.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -32,14 +43,30 @@
 
 namespace plushseg {
 
+/// How a failing patch is cut in two (see the file comment).
+enum class Split_method {
+  straight,  ///< straight lines across its layout, peeling the largest piece that passes
+  isoline    ///< the paper's: an isoline of the area change
+};
+
 struct Local_seam_options {
   Developability_options test;
-  /// An isoline split is accepted only if each part has at least this fraction of the faces.
+  Split_method split = Split_method::straight;
+  /// Darts tried on a failing patch before it is cut in two, one after the other (0: none).
+  /// Each is a shortest path from the interior vertex with the largest angle defect among the
+  /// most distorted faces to the nearest boundary point. Measured (straight cuts, the whole
+  /// pipeline): 0 / 1 / 3 darts gave 101 / 88 / 89 pieces on bear, 140 / 123 / 110 on
+  /// triceratops, 103 / 90 / 81 on elephant.
+  std::size_t max_darts = 3;
+  /// A straight cut peels a piece of at most this share of the patch's area.
+  double max_peel_share = 0.9;
+  /// Each part of a split has at least this fraction of the faces (isolines, straight cuts).
   double min_part_fraction = 0.1;
   /// Isoline levels tried, as quantiles of the face area change (by face count).
   std::vector<double> quantiles = {0.5, 0.35, 0.65, 0.2, 0.8};
   /// An isoline cut is smoothed onto the cheapest path under W within this many face rings of
-  /// it (internal::smooth_cut()); 0 keeps the zigzag of the snapped isoline.
+  /// it (internal::smooth_cut()); 0 keeps the zigzag of the snapped isoline, and of a straight
+  /// cut, which is otherwise re-traced along its line (internal::hug_line()).
   std::size_t smoothing_rings = 2;
   /// Patches of at least this many faces are not split by a chord that nicks off less than
   /// min_part_fraction of them while a chord ending far along the boundary would not: on large
@@ -70,192 +97,44 @@ struct Flattened_patch {
 struct Local_seam_result {
   std::vector<Flattened_patch> patches;
   std::size_t tests = 0;
+  std::size_t straight_splits = 0;
   std::size_t isoline_splits = 0;
   std::size_t chord_splits = 0;
   std::size_t halving_splits = 0;
-  std::size_t local_seam_edges = 0;  ///< edges added by splits
+  std::size_t darts = 0;             ///< darts that made a patch pass
+  std::size_t local_seam_edges = 0;  ///< edges added by splits and darts
   std::size_t disc_cut_edges = 0;    ///< edges added to make parts discs
   std::size_t rejected_by_bound = 0;
 };
 
-namespace internal {
-
-// Faces of `faces` connected across interior edges, restricted to `member` (by local face).
-inline std::vector<std::vector<int>> components_within(const Patch_view& view,
-                                                       const std::vector<char>& member) {
-  const int nf = static_cast<int>(view.number_of_faces());
-  std::vector<std::vector<int>> adjacent(nf);
-  for (const auto& e : view.interior_edges()) {
-    adjacent[e.face_a].push_back(e.face_b);
-    adjacent[e.face_b].push_back(e.face_a);
-  }
-  std::vector<int> label(nf, -1);
-  std::vector<std::vector<int>> out;
-  for (int f = 0; f < nf; ++f) {
-    if (!member[f] || label[f] >= 0) continue;
-    out.emplace_back();
-    std::vector<int> stack{f};
-    label[f] = static_cast<int>(out.size()) - 1;
-    while (!stack.empty()) {
-      const int g = stack.back();
-      stack.pop_back();
-      out.back().push_back(g);
-      for (int n : adjacent[g])
-        if (member[n] && label[n] < 0) {
-          label[n] = label[f];
-          stack.push_back(n);
-        }
-    }
-  }
-  return out;
-}
-
-// The interior edges between faces in `side` and faces not in it.
-inline std::vector<Edge_index> cut_between(const Patch_view& view, const std::vector<char>& side) {
-  std::vector<Edge_index> cut;
-  for (const auto& e : view.interior_edges())
-    if (side[e.face_a] != side[e.face_b]) cut.push_back(e.edge);
-  return cut;
-}
-
-// An isoline cut snapped to mesh edges zigzags from face to face. Each of its paths between
-// two ends (on the patch boundary, or where paths meet) is replaced by the cheapest path under
-// W between the same ends, through the patch's interior within `rings` face rings of the old
-// path, if that is cheaper. Closed loops stay.
-template <class EdgeWeightMap>
-std::vector<Edge_index> smooth_cut(const Patch_view& view, const std::vector<Edge_index>& cut, EdgeWeightMap weights,
-                                   std::size_t rings) {
-  const Surface_mesh& mesh = view.mesh();
-  std::vector<char> interior(mesh.number_of_edges(), 0), in_cut(mesh.number_of_edges(), 0);
-  for (const auto& e : view.interior_edges()) interior[e.edge] = 1;
-  std::vector<int> degree(mesh.number_of_vertices(), 0);
-  for (Edge_index e : cut) {
-    in_cut[e] = 1;
-    ++degree[mesh.vertex(e, 0)];
-    ++degree[mesh.vertex(e, 1)];
-  }
-  auto inside = [&](Vertex_index v) {  // all around v inside the patch, off its boundary
-    for (Halfedge_index h : CGAL::halfedges_around_target(mesh.halfedge(v), mesh))
-      if (!interior[mesh.edge(h)]) return false;
-    return true;
-  };
-  auto is_end = [&](Vertex_index v) { return degree[v] != 2 || !inside(v); };
-  // The cut's paths, walked from their ends.
-  std::vector<char> walked(mesh.number_of_edges(), 0);
-  std::vector<std::vector<Halfedge_index>> paths;
-  for (Edge_index e0 : cut)
-    for (int k = 0; k < 2; ++k) {
-      const Vertex_index start = mesh.vertex(e0, k);
-      if (walked[e0] || !is_end(start)) continue;
-      std::vector<Halfedge_index> path;
-      Halfedge_index h = mesh.halfedge(e0);
-      if (mesh.source(h) != start) h = mesh.opposite(h);
-      for (;;) {
-        walked[mesh.edge(h)] = 1;
-        path.push_back(h);
-        const Vertex_index v = mesh.target(h);
-        if (is_end(v)) break;
-        Halfedge_index next;
-        for (Halfedge_index g : CGAL::halfedges_around_source(v, mesh))
-          if (in_cut[mesh.edge(g)] && !walked[mesh.edge(g)]) next = g;
-        if (next == Halfedge_index()) break;
-        h = next;
-      }
-      paths.push_back(std::move(path));
-    }
-  std::vector<Edge_index> out;
-  for (Edge_index e : cut)
-    if (!walked[e]) out.push_back(e);  // loops
-  for (const auto& path : paths) {
-    const Vertex_index s = mesh.source(path.front()), t = mesh.target(path.back());
-    double old_cost = 0;
-    std::vector<Vertex_index> vertices{s};
-    for (Halfedge_index h : path) {
-      old_cost += get(weights, mesh.edge(h));
-      vertices.push_back(mesh.target(h));
-    }
-    std::vector<char> own(mesh.number_of_edges(), 0);
-    for (Halfedge_index h : path) own[mesh.edge(h)] = 1;
-    const std::vector<char> near = faces_near(mesh, vertices, rings);
-    auto edge_allowed = [&](Edge_index e) {
-      const Halfedge_index h = mesh.halfedge(e);
-      return interior[e] && near[mesh.face(h)] && near[mesh.face(mesh.opposite(h))] && (!in_cut[e] || own[e]);
-    };
-    auto vertex_allowed = [&](Vertex_index v) {
-      if (!inside(v)) return false;
-      for (Halfedge_index h : CGAL::halfedges_around_target(mesh.halfedge(v), mesh))
-        if (in_cut[mesh.edge(h)] && !own[mesh.edge(h)]) return false;
-      return true;
-    };
-    std::vector<Halfedge_index> better = s == t ? std::vector<Halfedge_index>()
-                                                : cheapest_path(mesh, s, t, edge_allowed, vertex_allowed,
-                                                                [&](Edge_index e) { return get(weights, e); });
-    double new_cost = 0;
-    for (Halfedge_index h : better) new_cost += get(weights, mesh.edge(h));
-    const auto& chosen = !better.empty() && new_cost < old_cost ? better : path;
-    for (Halfedge_index h : chosen) out.push_back(mesh.edge(h));
-  }
-  std::sort(out.begin(), out.end());
-  out.erase(std::unique(out.begin(), out.end()), out.end());
-  return out;
-}
-
-}  // namespace internal
-
-/// Splits a failing disc patch in two (see the file comment). Returns the cut edges (not yet
-/// marked) and which kind of split was used ("isoline", "chord", "halves").
-template <class EdgeWeightMap>
+/// Splits a failing disc patch in two (see the file comment) without testing the parts: the
+/// straight cut whose parts have the best shapes under `shape_policy` (Split_method::straight),
+/// else an isoline, a chord or two halves. Returns the cut edges (not yet marked) and which
+/// kind of split was used ("straight", "isoline", "chord", "halves").
+template <class EdgeWeightMap, class ShapePolicy = Compact_shape>
 std::pair<std::vector<Edge_index>, const char*> split_patch(const Patch_view& view,
                                                            const Developability_result& test,
                                                            EdgeWeightMap weights,
-                                                           const Local_seam_options& options) {
+                                                           const Local_seam_options& options,
+                                                           const ShapePolicy& shape_policy = {}) {
+  PLUSHSEG_REQUIRE_PIECE_SHAPE_POLICY(ShapePolicy);
   const int nf = static_cast<int>(view.number_of_faces());
   auto is_disc_part = [&](const std::vector<int>& part_faces, const std::vector<Edge_index>& cut) {
-    // Whether `part_faces` is a disc once `cut` is cut: count on the view, without editing.
-    std::vector<std::size_t> cut_sorted;
-    for (Edge_index e : cut) cut_sorted.push_back(e);
-    std::sort(cut_sorted.begin(), cut_sorted.end());
-    auto is_cut = [&](Edge_index e) {
-      return std::binary_search(cut_sorted.begin(), cut_sorted.end(), static_cast<std::size_t>(e));
-    };
-    // Wedges of the part: union corners across interior edges kept inside the part.
-    internal::Union_find corners(3 * part_faces.size());
-    std::vector<int> index_of(nf, -1);
-    for (std::size_t i = 0; i < part_faces.size(); ++i) index_of[part_faces[i]] = static_cast<int>(i);
-    std::size_t boundary = 0;
-    for (const auto& e : view.interior_edges()) {
-      const int a = index_of[e.face_a], b = index_of[e.face_b];
-      if (a < 0 && b < 0) continue;
-      if (a < 0 || b < 0 || is_cut(e.edge)) {
-        boundary += (a >= 0) + (b >= 0);
-        continue;
-      }
-      // Join the corners at both ends of the shared edge.
-      for (int end = 0; end < 2; ++end) {
-        const int wedge = end ? e.wedge_b : e.wedge_a;
-        int ka = -1, kb = -1;
-        for (int k = 0; k < 3; ++k) {
-          if (view.wedges(e.face_a)[k] == wedge) ka = k;
-          if (view.wedges(e.face_b)[k] == wedge) kb = k;
-        }
-        corners.unite(3 * a + ka, 3 * b + kb);
-      }
-    }
-    for (int f : part_faces)
-      for (int k = 0; k < 3; ++k)
-        if (view.is_boundary(static_cast<std::size_t>(f), k)) ++boundary;
-    std::vector<char> root(3 * part_faces.size(), 0);
-    std::size_t wedges = 0;
-    for (std::size_t c = 0; c < root.size(); ++c)
-      if (!root[corners.find(c)]++) ++wedges;
-    const std::size_t faces = part_faces.size();
-    const long chi = static_cast<long>(wedges) - static_cast<long>((3 * faces + boundary) / 2) +
-                     static_cast<long>(faces);
-    // The caller checks that the part is connected; a connected orientable surface with
-    // χ = 1 is a disc (χ = 2 − 2g − b with b ≥ 1).
-    return chi == 1;
+    return internal::is_disc_part(view, part_faces, cut);
   };
 
+  // 0. The straight cut across the layout that leaves the best-shaped parts.
+  if (options.split == Split_method::straight && view.is_disc()) {
+    std::vector<Eigen::Vector2d> layout = test.uv;
+    if (layout.size() != view.number_of_wedges()) {
+      const Patch_geometry g(view);
+      Flattening lscm = flatten_lscm(view, g);
+      if (lscm.ok) layout = std::move(lscm.uv);
+    }
+    const std::size_t min_part = std::max<std::size_t>(1, static_cast<std::size_t>(options.min_part_fraction * nf));
+    std::vector<Edge_index> cut = internal::best_shaped_cut(view, layout, shape_policy, min_part, options.smoothing_rings > 0);
+    if (!cut.empty()) return {cut, "straight"};
+  }
   // 1. Isolines of the area change.
   const std::vector<double>& d = test.face_area_change;
   if (static_cast<int>(d.size()) == nf && nf >= 2) {
@@ -515,6 +394,228 @@ inline Flattened_patch make_flattened_patch(const Patch_view& view, std::vector<
   return out;
 }
 
+namespace internal {
+
+// A starting layout for a view made of faces of `a` and (optionally) `b`: a's layout, with
+// b's turned and moved onto it where they share wedges (least squares), for the faces of the
+// view only. A warm start for the tester: it lands next to the layouts that passed.
+inline std::vector<Eigen::Vector2d> joined_layout(const Patch_view& view, const Flattened_patch& a,
+                                                  const Flattened_patch* b) {
+  std::vector<Eigen::Vector2d> uv(view.number_of_wedges(), Eigen::Vector2d::Zero());
+  std::vector<char> set(view.number_of_wedges(), 0);
+  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> pairs;  // (from b, onto a)
+  std::vector<std::pair<int, Eigen::Vector2d>> from_b;
+  for (int side = 0; side < (b ? 2 : 1); ++side) {
+    const Flattened_patch& p = side ? *b : a;
+    for (std::size_t i = 0; i < p.faces.size(); ++i) {
+      const int local = view.local_face(p.faces[i]);
+      if (local < 0) continue;
+      for (int k = 0; k < 3; ++k) {
+        const int w = view.wedges(local)[k];
+        const Eigen::Vector2d& x = p.uv[p.corner_wedges[i][k]];
+        if (side == 0) {
+          if (!set[w]) uv[w] = x;
+          set[w] = 1;
+        } else {
+          if (set[w] == 1) pairs.emplace_back(x, uv[w]);
+          from_b.emplace_back(w, x);
+        }
+      }
+    }
+  }
+  if (b) {
+    Eigen::Vector2d cb = Eigen::Vector2d::Zero(), ca = Eigen::Vector2d::Zero();
+    for (const auto& [x, y] : pairs) {
+      cb += x;
+      ca += y;
+    }
+    Eigen::Matrix2d r = Eigen::Matrix2d::Identity();
+    if (!pairs.empty()) {
+      cb /= static_cast<double>(pairs.size());
+      ca /= static_cast<double>(pairs.size());
+      Eigen::Matrix2d s = Eigen::Matrix2d::Zero();
+      for (const auto& [x, y] : pairs) s += (y - ca) * (x - cb).transpose();
+      r = closest_rotation(s);
+    }
+    for (const auto& [w, x] : from_b)
+      if (set[w] != 1) {
+        uv[w] = r * (x - cb) + ca;
+        set[w] = 2;
+      }
+  }
+  return uv;
+}
+
+// What testing a failing patch's darts or straight cuts gave: the cut (empty when none
+// worked) and the parts that already passed the test on the seams with the cut (their
+// flattenings; the other parts are to be tested and split in turn), or, for darts, the patch
+// itself with its darts.
+struct Tested_split {
+  std::vector<Edge_index> cut;  // sorted
+  std::vector<Flattened_patch> passed;
+  std::size_t tests = 0;
+};
+
+// The patch made of `faces` on `seams` with `cut` added, tested; false if it is not a disc or
+// fails. `start`, when it has one point per wedge of the new view, is the tester's start.
+template <class SeamMap, class Tester>
+bool test_with_cut(const Surface_mesh& mesh, SeamMap seams, const std::vector<Edge_index>& cut,
+                   std::vector<Face_index> faces, const Tester& tester, const Developability_options& options,
+                   const Flattened_patch* start, Flattened_patch& piece, std::size_t& tests,
+                   Developability_result* failed = nullptr) {
+  const std::vector<Edge_index> none;
+  const Seam_edge_overlay<SeamMap> cut_seams{seams, &none, &cut};
+  const Seam_vertices_of<Seam_edge_overlay<SeamMap>> cut_vertices{&mesh, cut_seams};
+  const Patch_view view(mesh, cut_seams, cut_vertices, faces);
+  if (!view.is_disc()) return false;
+  Developability_result test;
+  if constexpr (supports_warm_start<Tester>::value) {
+    if (start) test = tester(view, options, joined_layout(view, *start, nullptr));
+    else test = tester(view, options);
+  } else {
+    test = tester(view, options);
+  }
+  ++tests;
+  if (!test.passes) {
+    if (failed) *failed = std::move(test);
+    return false;
+  }
+  piece = make_flattened_patch(view, std::move(faces), std::move(test));
+  return true;
+}
+
+// Darts for a failing patch, one after the other up to `max_darts`: a shortest path (3D
+// length, through the interior) from the interior vertex with the largest angle defect among
+// the faces that fail (all faces, when the bound rejected the patch unflattened) to the
+// nearest boundary point. Returns them with the patch when it then
+// passes; with no cut otherwise.
+template <class SeamMap, class Tester>
+Tested_split dart_patch(const Surface_mesh& mesh, SeamMap seams, const std::vector<Face_index>& faces,
+                        Developability_result failed, const Tester& tester, const Local_seam_options& options) {
+  Tested_split out;
+  const std::vector<Edge_index> none;
+  std::vector<Edge_index> darts;
+  const auto length = boost::make_function_property_map<Edge_index>([&](Edge_index e) {
+    return std::sqrt(CGAL::squared_distance(mesh.point(mesh.vertex(e, 0)), mesh.point(mesh.vertex(e, 1))));
+  });
+  for (std::size_t k = 0; k < options.max_darts; ++k) {
+    const Seam_edge_overlay<SeamMap> dart_seams{seams, &none, &darts};
+    const Seam_vertices_of<Seam_edge_overlay<SeamMap>> dart_vertices{&mesh, dart_seams};
+    const Patch_view view(mesh, dart_seams, dart_vertices, faces);
+    // Rejected by the bound before any flattening: no field, every face counts.
+    const bool field = failed.face_area_change.size() == view.number_of_faces();
+    const Patch_geometry g(view);
+    std::vector<char> on_boundary(view.number_of_wedges(), 0);
+    for (const auto& loop : view.boundary_loops())
+      for (Halfedge_index h : loop) on_boundary[view.wedge_at_source(h)] = 1;
+    int cone = -1;
+    double worst = 0;
+    for (std::size_t f = 0; f < view.number_of_faces(); ++f) {
+      const double change = field ? failed.face_area_change[f] : std::numeric_limits<double>::infinity();
+      if (!(std::abs(change) > options.test.threshold)) continue;
+      for (int w : view.wedges(f))
+        if (const double defect = std::abs(2 * M_PI - g.angle_sum[w]); !on_boundary[w] && defect > worst) {
+          worst = defect;
+          cone = w;
+        }
+    }
+    if (cone < 0) break;
+    int end = -1;
+    const Search_tree tree = shortest_paths(
+        wedge_graph(view, length), {cone}, [&](int v) { return !on_boundary[v]; },
+        [&](int v) {
+          if (on_boundary[v]) end = v;
+          return end >= 0;
+        });
+    if (end < 0) break;
+    add_interior_arcs(tree_path(tree, end), darts);
+    std::sort(darts.begin(), darts.end());
+    Flattened_patch piece;
+    if (test_with_cut(mesh, seams, darts, faces, tester, options.test, nullptr, piece, out.tests, &failed)) {
+      out.cut = darts;
+      out.passed.push_back(std::move(piece));
+      return out;
+    }
+  }
+  return out;
+}
+
+// Peels a failing patch (`view`, laid out as `layout`) with straight cuts parallel to the
+// layout's major axis: both halves are tested; where one passes, the cut moves across to let
+// it grow (up to max_peel_share) while it still passes, so that it leaves as large a piece as
+// the test allows. Where both pass, both are kept; where neither does, the halving cut is
+// returned with no passed part. No cut when no straight cut gives two discs.
+template <class SeamMap, class Tester>
+Tested_split peel_patch(const Surface_mesh& mesh, SeamMap seams, const Patch_view& view,
+                        const std::vector<Eigen::Vector2d>& layout, const Tester& tester,
+                        const Local_seam_options& options) {
+  Tested_split out;
+  const std::size_t nf = view.number_of_faces();
+  if (nf < 2 || layout.size() != view.number_of_wedges()) return out;
+  const Layout_frame frame(view, layout);
+  const double across = frame.major_axis + M_PI / 2;  // the normal: lines along the major axis
+  const Eigen::Vector2d normal(std::cos(across), std::sin(across));
+  const std::size_t min_part = std::max<std::size_t>(1, static_cast<std::size_t>(options.min_part_fraction * nf));
+  const bool retrace = options.smoothing_rings > 0;
+  // The parent's layout, as a warm start for its parts.
+  Flattened_patch parent;
+  parent.faces = view.faces();
+  for (std::size_t f = 0; f < nf; ++f) parent.corner_wedges.push_back(view.wedges(f));
+  parent.uv = layout;
+  auto cut_at = [&](double low_share) {
+    return cut_along_line(view, layout, frame, line_at_share(frame, normal, low_share), min_part, retrace);
+  };
+  // The part below the line (low) or above it, tested with the cut in place.
+  auto test_side = [&](const std::vector<Edge_index>& cut, bool low, Flattened_patch& piece) {
+    const auto parts = parts_after_cut(view, cut);
+    if (parts.size() != 2) return false;
+    // The part below holds more of the faces whose centroids lie below the line through
+    // the middle of the cut's own faces: decide by the mean position along the normal.
+    double mean[2] = {0, 0};
+    for (int k = 0; k < 2; ++k) {
+      for (int f : parts[k]) mean[k] += normal.dot(frame.centroid[f]);
+      mean[k] /= static_cast<double>(parts[k].size());
+    }
+    const auto& part = (mean[0] < mean[1]) == low ? parts[0] : parts[1];
+    std::vector<Face_index> faces;
+    for (int f : part) faces.push_back(view.faces()[f]);
+    std::sort(faces.begin(), faces.end());
+    return test_with_cut(mesh, seams, cut, std::move(faces), tester, options.test, &parent, piece, out.tests);
+  };
+  const std::vector<Edge_index> half = cut_at(0.5);
+  if (half.empty()) return out;
+  Flattened_patch low_piece, high_piece;
+  const bool low_passes = test_side(half, true, low_piece);
+  const bool high_passes = test_side(half, false, high_piece);
+  out.cut = half;
+  if (low_passes && high_passes) {
+    out.passed.push_back(std::move(low_piece));
+    out.passed.push_back(std::move(high_piece));
+    return out;
+  }
+  if (!low_passes && !high_passes) return out;
+  // Grow the side that passed: its share searched between a half and max_peel_share.
+  const bool low = low_passes;
+  Flattened_patch best = low ? std::move(low_piece) : std::move(high_piece);
+  double passing = 0.5, failing = std::max(0.5, options.max_peel_share);
+  for (int step = 0; step < 3 && failing - passing > 0.02; ++step) {
+    const double share = (passing + failing) / 2;
+    const std::vector<Edge_index> cut = cut_at(low ? share : 1 - share);
+    Flattened_patch piece;
+    if (!cut.empty() && test_side(cut, low, piece)) {
+      passing = share;
+      best = std::move(piece);
+      out.cut = cut;
+    } else {
+      failing = share;
+    }
+  }
+  out.passed.push_back(std::move(best));
+  return out;
+}
+
+}  // namespace internal
+
 /// The loop of generate_local_seams() on the given face sets (each a union of components of
 /// the mesh cut along `seams`): each is made a disc, tested, and split until its parts pass.
 /// Adds the passing pieces, and the counts, to `result`. `total_faces` scales the progress.
@@ -536,6 +637,8 @@ void develop_patches(const Surface_mesh& mesh, Seam_edge_map seams, Seam_vertex_
     Flattened_patch piece;           // when it passes
     std::vector<Edge_index> cut;     // when it fails: the split
     const char* kind = "";
+    std::vector<Flattened_patch> passed;  // parts of the split that already passed
+    std::size_t extra_tests = 0;
     std::exception_ptr error;
   };
   // Tests run on other threads read the seams from these copies, which this thread updates
@@ -546,6 +649,7 @@ void develop_patches(const Surface_mesh& mesh, Seam_edge_map seams, Seam_vertex_
     shared_seams.set(e, seams[e]);
     for (int k = 0; k < 2; ++k) shared_seam_vertices.set(mesh.vertex(e, k), seam_vertices[mesh.vertex(e, k)]);
   };
+  const std::vector<Edge_index> no_edges;
   // Tests, and splits if it fails, a patch that is a disc; leaves `o` not computed otherwise.
   auto compute = [&](const std::vector<Face_index>& faces, Outcome& o) {
     o = Outcome();
@@ -561,6 +665,30 @@ void develop_patches(const Surface_mesh& mesh, Seam_edge_map seams, Seam_vertex_
       } else if (faces.size() < 2) {
         throw Solver_error("a single triangle failed the developability test (" + test.message + ")");
       } else {
+        // Darts first, then straight cuts with the parts tested; the untested split last.
+        internal::Tested_split tried;
+        if (options.max_darts > 0) {
+          tried = internal::dart_patch(mesh, shared_seams.map(), faces, test, tester, options);
+          o.kind = "dart";
+        }
+        if (tried.cut.empty() && options.split == Split_method::straight) {
+          std::vector<Eigen::Vector2d> layout = test.uv;
+          if (layout.size() != view.number_of_wedges()) {  // rejected by the bound: no layout yet
+            const Patch_geometry g(view);
+            Flattening lscm = flatten_lscm(view, g);
+            if (lscm.ok) layout = std::move(lscm.uv);
+          }
+          const std::size_t dart_tests = tried.tests;
+          tried = internal::peel_patch(mesh, shared_seams.map(), view, layout, tester, options);
+          tried.tests += dart_tests;
+          o.kind = "straight";
+        }
+        o.extra_tests = tried.tests;
+        if (!tried.cut.empty()) {
+          o.cut = std::move(tried.cut);
+          o.passed = std::move(tried.passed);
+          return;
+        }
         std::tie(o.cut, o.kind) = split_patch(view, test, weights, options);
       }
     } catch (...) {
@@ -575,6 +703,19 @@ void develop_patches(const Surface_mesh& mesh, Seam_edge_map seams, Seam_vertex_
   };
   std::vector<std::size_t> touched_at(mesh.number_of_vertices(), 0);
   std::size_t clock = 0;
+  // The pieces that passed, by face: a cut that ends on a passed piece's outline splits one of
+  // its seam sides in two, which it was flattened to keep at its 3D length as a whole; it is
+  // tested again with the new ends, and split in turn if it no longer passes (else the final
+  // flattening, which holds every side at its length, splits it at more cost).
+  std::vector<int> passed_of_face(mesh.number_of_faces(), -1);
+  std::vector<char> dropped(result.patches.size(), 0);
+  for (std::size_t k = 0; k < result.patches.size(); ++k)
+    for (Face_index f : result.patches[k].faces) passed_of_face[f] = static_cast<int>(k);
+  auto finish = [&](Flattened_patch&& piece) {
+    for (Face_index f : piece.faces) passed_of_face[f] = static_cast<int>(result.patches.size());
+    result.patches.push_back(std::move(piece));
+    dropped.push_back(0);
+  };
   auto touch = [&](Edge_index e) {
     touched_at[mesh.vertex(e, 0)] = touched_at[mesh.vertex(e, 1)] = clock;
   };
@@ -633,13 +774,15 @@ void develop_patches(const Surface_mesh& mesh, Seam_edge_map seams, Seam_vertex_
       ++result.tests;
       if (o.rejected_by_bound) ++result.rejected_by_bound;
       if (o.passes) {
-        result.patches.push_back(std::move(o.piece));
+        finish(std::move(o.piece));
         done_faces += static_cast<double>(faces.size());
         if (total_faces > 0) internal::report_progress(progress, "local seams", done_faces / total_faces);
         continue;
       }
       const std::string kind = o.kind;
-      if (kind == "isoline") ++result.isoline_splits;
+      if (kind == "dart") ++result.darts;
+      else if (kind == "straight") ++result.straight_splits;
+      else if (kind == "isoline") ++result.isoline_splits;
       else if (kind == "chord") ++result.chord_splits;
       else ++result.halving_splits;
       ++clock;
@@ -649,21 +792,69 @@ void develop_patches(const Surface_mesh& mesh, Seam_edge_map seams, Seam_vertex_
         copy_seam(e);
         touch(e);
       }
+      // Passed pieces whose outline the cut reaches: tested again with the new junctions.
+      std::vector<int> reached;
+      for (Edge_index e : o.cut)
+        for (int k = 0; k < 2; ++k)
+          for (Face_index f : CGAL::faces_around_target(mesh.halfedge(mesh.vertex(e, k)), mesh))
+            if (f != Surface_mesh::null_face() && passed_of_face[f] >= 0) reached.push_back(passed_of_face[f]);
+      std::sort(reached.begin(), reached.end());
+      reached.erase(std::unique(reached.begin(), reached.end()), reached.end());
+      for (int k : reached) {
+        Flattened_patch& piece = result.patches[k];
+        const Patch_view view(mesh, seams, seam_vertices, piece.faces);
+        Developability_result again;
+        if constexpr (supports_warm_start<Tester>::value) again = tester(view, options.test, piece.uv);
+        else again = tester(view, options.test);
+        ++result.tests;
+        if (again.passes) {
+          piece = make_flattened_patch(view, piece.faces, std::move(again), piece.area);
+          continue;
+        }
+        dropped[k] = 1;
+        for (Face_index f : piece.faces) passed_of_face[f] = -1;
+        done_faces -= static_cast<double>(piece.faces.size());
+        queue.push_back(std::move(piece.faces));
+        ahead.emplace_back();
+        piece = Flattened_patch();
+      }
+      if (o.passed.size() == 1 && o.passed.front().faces == faces) {  // darts made it pass
+        result.tests += o.extra_tests;
+        finish(std::move(o.passed.front()));
+        done_faces += static_cast<double>(faces.size());
+        continue;
+      }
       // The parts: components of the patch across what is not a seam now; they are tested,
       // and made discs, in turn.
       const Patch_view cut_view(mesh, seams, seam_vertices, faces);
       const auto parts = internal::components_within(cut_view, std::vector<char>(faces.size(), 1));
       if (parts.size() < 2)
         throw Solver_error("splitting a patch of " + std::to_string(faces.size()) + " faces left it in one piece");
+      result.tests += o.extra_tests;
       for (const auto& part : parts) {
         std::vector<Face_index> part_faces;
         for (int f : part) part_faces.push_back(faces[f]);
         std::sort(part_faces.begin(), part_faces.end());
+        auto done = std::find_if(o.passed.begin(), o.passed.end(),
+                                 [&](const Flattened_patch& p) { return p.faces == part_faces; });
+        if (done != o.passed.end()) {
+          finish(std::move(*done));
+          done_faces += static_cast<double>(part_faces.size());
+          continue;
+        }
         queue.push_back(std::move(part_faces));
         ahead.emplace_back();
       }
     }
   });
+  // The pieces tested again and split: no longer pieces.
+  std::size_t kept = 0;
+  for (std::size_t k = 0; k < result.patches.size(); ++k) {
+    if (dropped[k]) continue;
+    if (kept != k) result.patches[kept] = std::move(result.patches[k]);
+    ++kept;
+  }
+  result.patches.resize(kept);
 }
 
 /// Puts pieces in a canonical order: faces ascending within a piece, pieces by their lowest

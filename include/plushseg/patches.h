@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <vector>
 
@@ -82,6 +83,91 @@ inline void set_seam(const Surface_mesh& mesh, Seam_edge_map seams, Seam_vertex_
     for (Halfedge_index h : CGAL::halfedges_around_target(mesh.halfedge(v), mesh))
       any = any || seams[mesh.edge(h)];
     seam_vertices[v] = any;
+  }
+}
+
+struct Sliver_merge_options {
+  /// A patch thinner than this many mean edge lengths (thickness 2A/L, A its area, L its
+  /// perimeter: the width of a strip) is a sliver.
+  double thickness_edges = 3;
+  /// So is a patch under this share of the surface's area.
+  double min_area_fraction = 0.002;
+};
+
+/// The candidate seams S are shortest paths between many pairs of points, and paths that run
+/// side by side, an edge or two apart, leave slivers between them: no piece a maker would cut,
+/// and each a test and a merge later. Each sliver is merged into the neighbour with which it
+/// shares the longest seam (its removable part; hard seams stay), until none is left that can
+/// be. Returns the seam edges removed. `seam_vertices` is kept in step.
+template <class HardSeamMap>
+std::size_t merge_sliver_patches(const Surface_mesh& mesh, Seam_edge_map seams, Seam_vertex_map seam_vertices,
+                                 HardSeamMap hard, const Sliver_merge_options& options = {}) {
+  double edge_sum = 0;
+  for (Edge_index e : mesh.edges())
+    edge_sum += std::sqrt(CGAL::squared_distance(mesh.point(mesh.vertex(e, 0)), mesh.point(mesh.vertex(e, 1))));
+  const double mean_edge = mesh.number_of_edges() > 0 ? edge_sum / static_cast<double>(mesh.number_of_edges()) : 0;
+  auto length = [&](Edge_index e) {
+    return std::sqrt(CGAL::squared_distance(mesh.point(mesh.vertex(e, 0)), mesh.point(mesh.vertex(e, 1))));
+  };
+  std::size_t removed = 0;
+  for (;;) {
+    std::vector<std::size_t> patch(mesh.number_of_faces());
+    const std::size_t count = label_patches(mesh, seams, CGAL::make_property_map(patch));
+    std::vector<double> area(count, 0.0), perimeter(count, 0.0);
+    double total = 0;
+    for (Face_index f : mesh.faces()) {
+      const Halfedge_index h = mesh.halfedge(f);
+      const double a = std::sqrt(CGAL::squared_area(mesh.point(mesh.source(h)), mesh.point(mesh.target(h)),
+                                                    mesh.point(mesh.target(mesh.next(h)))));
+      area[patch[f]] += a;
+      total += a;
+    }
+    // Per patch, the removable seam it shares with each neighbour.
+    std::vector<std::map<std::size_t, double>> shared(count);
+    for (Edge_index e : mesh.edges()) {
+      if (mesh.is_border(e)) {
+        const Halfedge_index h = mesh.halfedge(e);
+        perimeter[patch[mesh.face(mesh.is_border(h) ? mesh.opposite(h) : h)]] += length(e);
+        continue;
+      }
+      if (!seams[e]) continue;
+      const Halfedge_index h = mesh.halfedge(e);
+      const std::size_t a = patch[mesh.face(h)], b = patch[mesh.face(mesh.opposite(h))];
+      if (a == b) continue;
+      perimeter[a] += length(e);
+      perimeter[b] += length(e);
+      if (get(hard, e)) continue;
+      shared[a][b] += length(e);
+      shared[b][a] += length(e);
+    }
+    std::vector<std::size_t> slivers;
+    for (std::size_t p = 0; p < count; ++p)
+      if (!shared[p].empty() && (area[p] < options.min_area_fraction * total ||
+                                 (perimeter[p] > 0 && 2 * area[p] / perimeter[p] < options.thickness_edges * mean_edge)))
+        slivers.push_back(p);
+    std::stable_sort(slivers.begin(), slivers.end(), [&](std::size_t x, std::size_t y) { return area[x] < area[y]; });
+    std::vector<char> touched(count, 0);
+    std::vector<std::pair<std::size_t, std::size_t>> merges;
+    for (std::size_t p : slivers) {
+      if (touched[p]) continue;
+      std::size_t best = count;
+      for (const auto& [q, l] : shared[p])
+        if (!touched[q] && (best == count || l > shared[p][best])) best = q;
+      if (best == count) continue;
+      touched[p] = touched[best] = 1;
+      merges.emplace_back(std::min(p, best), std::max(p, best));
+    }
+    if (merges.empty()) return removed;
+    std::sort(merges.begin(), merges.end());
+    for (Edge_index e : mesh.edges()) {
+      if (!seams[e] || mesh.is_border(e) || get(hard, e)) continue;
+      const Halfedge_index h = mesh.halfedge(e);
+      const std::size_t a = patch[mesh.face(h)], b = patch[mesh.face(mesh.opposite(h))];
+      if (std::binary_search(merges.begin(), merges.end(), std::pair(std::min(a, b), std::max(a, b)))) {
+        set_seam(mesh, seams, seam_vertices, e, false);
+        ++removed;
+      }
+    }
   }
 }
 

@@ -78,6 +78,7 @@ struct Structural_seams {
   std::size_t sdf_seam_edges = 0;
   std::size_t seam_edges = 0;
   std::size_t hard_seam_edges = 0;
+  std::size_t sliver_seam_edges = 0;  ///< seam edges removed with the slivers they bounded
   std::vector<Stage_timing> timings;
   std::vector<std::string> notes;  ///< what was skipped and why
 };
@@ -330,6 +331,11 @@ inline const char* tester_name(Tester_kind kind) {
 }
 
 struct Developable_patch_options {
+  /// Merge the slivers that paths of S running side by side leave (merge_sliver_patches())
+  /// before the patches are tested. Measured (bear): 181 patches of S, 136 of them under 0.5 %
+  /// of the area, 100 under 0.1 %; 50 after the merge.
+  bool merge_slivers = true;
+  Sliver_merge_options slivers;
   Local_seam_options local;
   /// ARAP gives the lower δ, with no flipped face, on every data mesh (docs/concepts.md).
   Tester_kind tester = Tester_kind::arap;
@@ -388,7 +394,7 @@ inline void label_faces_by_piece(Surface_mesh& mesh, const std::vector<Flattened
 /// Stages 5–7 after generate_structural_seams(): every patch made a disc, tested, and split
 /// along local seams until all pass. Writes "e:seam" (grown), "v:seam" and "f:patch"; the
 /// result holds each patch's flattening (in working units).
-/// 	hrow Topology_error if a patch cannot be made a disc; Solver_error if a flattening of a
+/// \throw Topology_error if a patch cannot be made a disc; Solver_error if a flattening of a
 ///        single triangle fails.
 inline Local_seam_result generate_developable_patches(Prepared_mesh& prepared,
                                                       Structural_seams& structural,
@@ -400,6 +406,10 @@ inline Local_seam_result generate_developable_patches(Prepared_mesh& prepared,
   auto seam_vertices = mesh.add_property_map<Vertex_index, bool>("v:seam", false).first;
   const auto weight = mesh.add_property_map<Edge_index, double>("e:weight", 1.0).first;
   update_seam_vertices(mesh, seams, seam_vertices);
+  if (options.merge_slivers) {
+    const auto hard = mesh.add_property_map<Edge_index, bool>("e:hard_seam", false).first;
+    structural.sliver_seam_edges = merge_sliver_patches(mesh, seams, seam_vertices, hard, options.slivers);
+  }
   // Test against h (1 − 10⁻⁶): the pieces, measured again on the input's own coordinates (the
   // working copy is rounded to 2^-32), then still pass h.
   Local_seam_options local = options.local;
@@ -412,16 +422,23 @@ inline Local_seam_result generate_developable_patches(Prepared_mesh& prepared,
   return result;
 }
 
-enum class Strategy_kind { greedy, smallest };
+enum class Strategy_kind { greedy, smallest, compact };
 
 inline const char* strategy_name(Strategy_kind kind) {
-  return kind == Strategy_kind::greedy ? Greedy_removal::name : Smallest_first_removal::name;
+  switch (kind) {
+    case Strategy_kind::greedy: return Greedy_removal::name;
+    case Strategy_kind::smallest: return Smallest_first_removal::name;
+    case Strategy_kind::compact: break;
+  }
+  return Compact_first_removal::name;
 }
 
 struct Seam_removal_pipeline_options {
-  /// Smallest-first ends with fewer pieces than the paper's greedy on the data meshes (README).
-  Strategy_kind strategy = Strategy_kind::smallest;
+  /// Compact-first keeps the pieces' shapes best for the same number of pieces (README).
+  Strategy_kind strategy = Strategy_kind::compact;
   Seam_removal_options removal;
+  /// How the pieces' shapes are judged (piece_shape.h).
+  Compact_shape shape;
 };
 
 /// Stage 9 after generate_developable_patches(): the seams developability does not need are
@@ -437,11 +454,16 @@ inline Seam_removal_result remove_unneeded_seams(Prepared_mesh& prepared, Struct
   Seam_removal_options removal = options.removal;
   removal.test = internal::stage_test(patch_options);
   auto run = [&](const auto& tester) {
-    if (options.strategy == Strategy_kind::greedy)
+    auto with = [&](const auto& strategy) {
       return remove_seams(mesh, m.seams, m.seam_vertices, m.hard, m.weight, std::move(developable.patches),
-                          tester, removal, Greedy_removal{}, Mean_unnaturalness{}, progress);
-    return remove_seams(mesh, m.seams, m.seam_vertices, m.hard, m.weight, std::move(developable.patches),
-                        tester, removal, Smallest_first_removal{}, Mean_unnaturalness{}, progress);
+                          tester, removal, strategy, Mean_unnaturalness{}, progress, options.shape);
+    };
+    switch (options.strategy) {
+      case Strategy_kind::greedy: return with(Greedy_removal{});
+      case Strategy_kind::smallest: return with(Smallest_first_removal{});
+      case Strategy_kind::compact: break;
+    }
+    return with(Compact_first_removal{});
   };
   Seam_removal_result result = internal::with_tester(patch_options, run);
   internal::label_faces_by_piece(mesh, result.pieces);
@@ -449,9 +471,10 @@ inline Seam_removal_result remove_unneeded_seams(Prepared_mesh& prepared, Struct
   return result;
 }
 
-/// Stage 9b after remove_unneeded_seams(): the seams between pieces moved onto the cheapest
-/// path under W between their junctions where both pieces still pass (see
-/// seam_straightening.h), with the same tester and threshold. Updates "e:seam", "v:seam" and
+/// Stage 9b after remove_unneeded_seams(): the seams between pieces re-traced between their
+/// junctions, by default as the smoothest edge path near each (or the cheapest under W, see
+/// Seam_path_objective), where both pieces still pass (see seam_straightening.h), with the
+/// same tester and threshold. Updates "e:seam", "v:seam" and
 /// "f:patch"; hard seams stay.
 inline Seam_straightening_result straighten_piece_seams(Prepared_mesh& prepared, Structural_seams& structural,
                                                         std::vector<Flattened_patch>& pieces,

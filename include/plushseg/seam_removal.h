@@ -10,16 +10,22 @@
 //   Models: Mean_unnaturalness (default: mean of 1 − W over its edges, DESIGN.md) and
 //   Total_unnaturalness (the sum, not divided by the edge count).
 // - RemovalStrategy: the order in which removals are tried. Models: Greedy_removal (the
-//   paper's: least important segment first) and Smallest_first_removal (default: the
-//   smallest piece merges first, which leaves fewer pieces; then the greedy pass).
-// Both strategies end by absorbing tiny pieces wherever that passes.
+//   paper's: least important segment first), Smallest_first_removal (the smallest piece
+//   merges first, which leaves fewer pieces; then the greedy pass) and Compact_first_removal
+//   (default: the merges that keep shapes best first; then the greedy pass).
+// A merge passes when its piece passes the developability test and the shape defect it adds
+// (piece_shape.h; a PieceShapePolicy is the third policy) stays within a budget: developable
+// pieces grow arms and hooks around their neighbours otherwise. Every strategy ends by
+// absorbing scraps (tiny pieces, or pieces under 0.5 % of the surface) wherever that passes.
 #pragma once
 
 #include <plushseg/developability.h>
 #include <plushseg/internal/parallel.h>
+#include <plushseg/internal/seam_overlay.h>
 #include <plushseg/internal/speculation.h>
 #include <plushseg/local_seams.h>
 #include <plushseg/patches.h>
+#include <plushseg/piece_shape.h>
 #include <plushseg/progress.h>
 #include <plushseg/seam_graph.h>
 
@@ -78,6 +84,20 @@ struct Seam_removal_options {
   Developability_options test;
   /// Pieces with fewer faces are merged into a neighbour at the end wherever that passes.
   std::size_t small_piece_faces = 10;
+  /// So are pieces under this share of the surface's area: scraps nobody wants to cut.
+  double small_piece_area = 0.005;
+  /// And pieces narrower than this (piece_width(), in the layouts' units; 0: any width): on the
+  /// sheet, twice the seam allowance, or the allowances of the two sides meet.
+  double min_piece_width = 0;
+  /// What shape may cost. A piece's shape defect is its area times 1 − its shape quality
+  /// (PieceShapePolicy); a merge that raises the pieces' total defect by more than this share of
+  /// the surface's area is refused, however developable (a merge that absorbs a scrap costs
+  /// little: its area is small; one that gives a large piece an arm or a hook costs much).
+  /// Infinity: no budget (the shape policy's floor still applies; with Any_shape, shape is not
+  /// weighed at all, as in the paper). Measured with the whole pipeline
+  /// (pieces, area-weighted solidity): 0.002 gave bear 89 / 0.82, triceratops 110 / 0.62;
+  /// 0.005: 75 / 0.79, 81 / 0.57; 0.01: 43 / 0.67, 73 / 0.50; without the budget 44 / 0.55.
+  double shape_budget = 0.01;
   /// Worker threads for evaluating candidate merges (0: all). Results do not depend on it.
   std::size_t threads = 0;
   /// A merge that fails with δ above this many times h is remembered, and any later merge
@@ -95,95 +115,13 @@ struct Seam_removal_result {
   std::size_t tests = 0;             ///< flattenings run
   std::size_t rejected_early = 0;    ///< merges refused by the bound before any view was built
   std::size_t rejected_containing_failure = 0;  ///< refused as containing a failed piece, not tested
+  std::size_t refused_for_shape = 0;  ///< refused for shape (tested or predicted)
+  double shape_budget = 0;          ///< as used (Seam_removal_options::shape_budget)
+  double min_solidity = 0, max_outline_ratio = 0;  ///< the shape policy's floor, when it has one
   std::size_t removed_segments = 0;  ///< removals that passed, in any pass
-  std::size_t absorbed_small = 0;    ///< tiny pieces merged at the end
+  std::size_t absorbed_small = 0;    ///< scraps merged into a neighbour at the end
   std::string strategy;
 };
-
-namespace internal {
-
-// A starting layout for a view made of faces of `a` and (optionally) `b`: a's layout, with
-// b's turned and moved onto it where they share wedges (least squares), for the faces of the
-// view only. A warm start for the tester: it lands next to the layouts that passed.
-inline std::vector<Eigen::Vector2d> joined_layout(const Patch_view& view, const Flattened_patch& a,
-                                                  const Flattened_patch* b) {
-  std::vector<Eigen::Vector2d> uv(view.number_of_wedges(), Eigen::Vector2d::Zero());
-  std::vector<char> set(view.number_of_wedges(), 0);
-  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> pairs;  // (from b, onto a)
-  std::vector<std::pair<int, Eigen::Vector2d>> from_b;
-  for (int side = 0; side < (b ? 2 : 1); ++side) {
-    const Flattened_patch& p = side ? *b : a;
-    for (std::size_t i = 0; i < p.faces.size(); ++i) {
-      const int local = view.local_face(p.faces[i]);
-      if (local < 0) continue;
-      for (int k = 0; k < 3; ++k) {
-        const int w = view.wedges(local)[k];
-        const Eigen::Vector2d& x = p.uv[p.corner_wedges[i][k]];
-        if (side == 0) {
-          if (!set[w]) uv[w] = x;
-          set[w] = 1;
-        } else {
-          if (set[w] == 1) pairs.emplace_back(x, uv[w]);
-          from_b.emplace_back(w, x);
-        }
-      }
-    }
-  }
-  if (b) {
-    Eigen::Vector2d cb = Eigen::Vector2d::Zero(), ca = Eigen::Vector2d::Zero();
-    for (const auto& [x, y] : pairs) {
-      cb += x;
-      ca += y;
-    }
-    Eigen::Matrix2d r = Eigen::Matrix2d::Identity();
-    if (!pairs.empty()) {
-      cb /= static_cast<double>(pairs.size());
-      ca /= static_cast<double>(pairs.size());
-      Eigen::Matrix2d s = Eigen::Matrix2d::Zero();
-      for (const auto& [x, y] : pairs) s += (y - ca) * (x - cb).transpose();
-      r = closest_rotation(s);
-    }
-    for (const auto& [w, x] : from_b)
-      if (set[w] != 1) {
-        uv[w] = r * (x - cb) + ca;
-        set[w] = 2;
-      }
-  }
-  return uv;
-}
-
-
-// A view of a seam map with some seams removed (and, optionally, others added), for testing a
-// change without editing the map (so that candidates can be evaluated in parallel).
-template <class SeamMap = Seam_edge_map>
-struct Seam_edge_overlay {
-  using key_type = Edge_index;
-  using value_type = bool;
-  using reference = bool;
-  using category = boost::readable_property_map_tag;
-  SeamMap base;
-  const std::vector<Edge_index>* removed;          // sorted
-  const std::vector<Edge_index>* added = nullptr;  // sorted; none when null
-  friend bool get(const Seam_edge_overlay& m, Edge_index e) {
-    if (m.added && std::binary_search(m.added->begin(), m.added->end(), e)) return true;
-    return get(m.base, e) && !std::binary_search(m.removed->begin(), m.removed->end(), e);
-  }
-};
-struct Seam_vertex_overlay {
-  using key_type = Vertex_index;
-  using value_type = bool;
-  using reference = bool;
-  using category = boost::readable_property_map_tag;
-  Seam_vertex_map base;
-  const std::vector<std::pair<Vertex_index, bool>>* changed;  // sorted by vertex
-  friend bool get(const Seam_vertex_overlay& m, Vertex_index v) {
-    const auto it = std::lower_bound(m.changed->begin(), m.changed->end(), std::make_pair(v, false));
-    if (it != m.changed->end() && it->first == v) return it->second;
-    return m.base[v];
-  }
-};
-
-}  // namespace internal
 
 /// A seam segment between junctions (seam_graph.h), split further where hard and removable
 /// edges meet, with its importance and the pieces on its two sides.
@@ -207,6 +145,10 @@ struct Removal_evaluation {
   bool outdated = false;  ///< not evaluated: a or b had changed when a job ahead started it
   std::size_t applied_before = 0;  ///< merges applied before it was evaluated
   std::size_t version_a = 0, version_b = 0;  ///< the pieces' versions it was evaluated on
+  bool flattened = false;      ///< the tester ran (not refused by a bound, a known failure or the shape)
+  bool shape_refused = false;  ///< refused by the shape budget (Seam_removal_options::shape_budget)
+  Piece_shape shape;      ///< the piece's shape: on its flattening, or predicted when refused untested
+  double defect_change = 0;  ///< what the merge adds to the pieces' total shape defect
   Flattened_patch piece;  // filled when it passes
 };
 
@@ -216,17 +158,27 @@ struct Removal_evaluation {
 /// evaluate() is const and may be called from several threads at once, also while one thread
 /// calls apply() or learn_failure(): it reads the state under a shared lock, then flattens
 /// without it; still_valid() says whether the result is what evaluating now would give.
-template <class Tester>
+///
+/// Every piece's shape (ShapePolicy, a model of PieceShapePolicy) is measured on its layout;
+/// evaluate() refuses a developable merge whose shape defect change (defect_change()) exceeds
+/// Seam_removal_options::shape_budget.
+template <class Tester, class ShapePolicy = Compact_shape>
 class Removal_state {
+  PLUSHSEG_REQUIRE_PIECE_SHAPE_POLICY(ShapePolicy);
+
  public:
+  using tester_type = Tester;
+  using shape_policy_type = ShapePolicy;
+
   Removal_state(const Surface_mesh& mesh, Seam_edge_map seams, Seam_vertex_map seam_vertices,
                 Surface_mesh::Property_map<Edge_index, bool> hard, Edge_weight_map weights,
                 std::vector<Flattened_patch> pieces, const Tester& tester,
-                const Seam_removal_options& options)
+                const Seam_removal_options& options, const ShapePolicy& shape_policy = {})
       : mesh_(mesh), seams_(seams), seam_vertices_(seam_vertices), hard_(hard), weights_(weights),
-        tester_(tester), options_(options), face_piece_(mesh.number_of_faces(), -1),
+        tester_(tester), options_(options), shape_policy_(shape_policy), face_piece_(mesh.number_of_faces(), -1),
         touched_at_(mesh.number_of_vertices(), 0) {
     for (Flattened_patch& p : pieces) add_piece(std::move(p));
+    for (const Flattened_patch& p : pieces_) total_area_ += p.area;
     for (Edge_index e : mesh.edges())
       if (seams[e]) seam_edges_.push_back(e);
   }
@@ -274,7 +226,7 @@ class Removal_state {
   // The piece formed by removing `edges` (all between pieces a and b, or inside a if a == b).
   /// `cold_retry`: when the warm-started test fails, test once more from the tester's own
   /// start (it sometimes lands in a better layout; worth it where few merges remain); such a
-  /// last try also ignores the failures learnt (learn_failure()).
+  /// last try also ignores the failures learnt (learn_failure()) and the shape budget.
   Removal_evaluation evaluate(std::vector<Edge_index> edges, int a, int b, bool cold_retry = false) const {
     return evaluate_in_versions(std::move(edges), a, b, nullptr, cold_retry);
   }
@@ -338,18 +290,53 @@ class Removal_state {
     const Patch_view view(mesh_, edge_map, vertex_map, faces);
     if (!view.is_disc()) return ev;
     Developability_result r;
+    // The shape budget, in area: what the merge may add to the pieces' total shape defect.
+    const bool weigh_shape = !cold_retry && a != b;
+    const double budget = options_.shape_budget * total_area_;
+    const double defect_before = defect(a) + (a != b ? defect(b) : 0.0);
+    auto defect_after = [&](const Piece_shape& shape) { return area * (1 - shape_policy_.quality(shape)); };
+    // No merge may make a piece whose shape is not acceptable (an arm, a hook), unless it is no
+    // worse than the larger of the two, or absorbs a scrap (which absorb_small_pieces() would
+    // merge anyway, at more cost).
+    const int larger = a == b || pieces_[a].area >= pieces_[b].area ? a : b;
+    const int smaller = larger == a ? b : a;
+    const double larger_quality = shape_policy_.quality(shape_[larger]);
+    const bool absorbs_scrap = a != b && (pieces_[smaller].faces.size() < options_.small_piece_faces ||
+                                          pieces_[smaller].area < options_.small_piece_area * total_area_);
+    auto shape_refused = [&](const Piece_shape& shape, double change, double allowed) {
+      return change > allowed || (!absorbs_scrap && !shape_policy_.acceptable(shape) &&
+                                  shape_policy_.quality(shape) < larger_quality - 0.01);
+    };
     if constexpr (supports_warm_start<Tester>::value) {
       std::vector<Eigen::Vector2d> start = warm_start(view, a, b);
       lock.unlock();
+      if (weigh_shape) {
+        // The two layouts side by side already show the merged piece's shape; flattening
+        // changes it little, so a merge far over the budget is not worth a test.
+        ev.shape = shape_policy_(view, start);
+        ev.defect_change = defect_after(ev.shape) - defect_before;
+        if (shape_refused(ev.shape, ev.defect_change, 2 * budget)) {
+          ev.shape_refused = true;
+          return ev;
+        }
+      }
       r = tester_(view, options_.test, std::move(start));
       if (!r.passes && cold_retry) r = tester_(view, options_.test);
     } else {
       lock.unlock();
       r = tester_(view, options_.test);
     }
+    ev.flattened = true;
     ev.delta = r.delta;
     ev.passes = r.passes;
     if (!r.passes) return ev;
+    ev.shape = shape_policy_(view, r.uv);
+    ev.defect_change = defect_after(ev.shape) - defect_before;
+    if (weigh_shape && shape_refused(ev.shape, ev.defect_change, budget)) {
+      ev.passes = false;
+      ev.shape_refused = true;
+      return ev;
+    }
     ev.piece = make_flattened_patch(view, std::move(faces), std::move(r), area);
     return ev;
   }
@@ -375,6 +362,7 @@ class Removal_state {
       failures_of_piece_[b].clear();
     }
     pieces_[a] = std::move(ev.piece);
+    shape_[a] = ev.shape;  // measured on the piece's flattening
     perimeter_[a] = perimeter_of(pieces_[a]);
     ++version_[a];
   }
@@ -436,6 +424,78 @@ class Removal_state {
   }
 
   std::size_t version(int p) const { return version_[p]; }
+  /// Piece p's shape, measured on its layout.
+  const Piece_shape& shape(int p) const { return shape_[p]; }
+  /// Piece p's width (piece_width()) on its layout, measured when first asked.
+  double width(int p) const {
+    std::unique_lock<std::mutex> lock(width_mutex_);
+    if (width_version_[p] != version_[p] + 1) {
+      const Patch_view view(mesh_, seams_, seam_vertices_, pieces_[p].faces);
+      width_[p] = piece_width(view, pieces_[p].uv);
+      width_version_[p] = version_[p] + 1;
+    }
+    return width_[p];
+  }
+  const ShapePolicy& shape_policy() const { return shape_policy_; }
+  /// Piece p's shape defect: its area times how far its shape falls short of the best.
+  double defect(int p) const { return pieces_[p].area * (1 - shape_policy_.quality(shape_[p])); }
+  /// What merging a and b into a piece of shape `shape` adds to the pieces' total defect.
+  double defect_change(int a, int b, const Piece_shape& shape) const {
+    return (pieces_[a].area + pieces_[b].area) * (1 - shape_policy_.quality(shape)) - defect(a) - defect(b);
+  }
+  /// The surface's area: the sum of the pieces' 3D areas.
+  double total_area() const { return total_area_; }
+
+  /// The shape of the piece that merging a and b across `edges` would give, predicted without
+  /// a flattening: b's layout turned and moved onto a's along the shared seam (least squares
+  /// over its vertices), the outline the two outlines less twice the seam.
+  Piece_shape predicted_shape(int a, int b, const std::vector<Edge_index>& edges) const {
+    std::vector<Vertex_index> shared;
+    double seam_length = 0;
+    for (Edge_index e : edges) {
+      shared.push_back(mesh_.vertex(e, 0));
+      shared.push_back(mesh_.vertex(e, 1));
+      seam_length += edge_length(e);
+    }
+    std::sort(shared.begin(), shared.end());
+    shared.erase(std::unique(shared.begin(), shared.end()), shared.end());
+    const Flattened_patch &pa = pieces_[a], &pb = pieces_[b];
+    auto on_seam = [&](const Flattened_patch& p) {
+      std::vector<Eigen::Vector2d> uv(shared.size());
+      std::vector<char> set(shared.size(), 0);
+      for (std::size_t w = 0; w < p.wedge_vertices.size(); ++w) {
+        const auto it = std::lower_bound(shared.begin(), shared.end(), p.wedge_vertices[w]);
+        if (it == shared.end() || *it != p.wedge_vertices[w]) continue;
+        const std::size_t i = static_cast<std::size_t>(it - shared.begin());
+        if (!set[i]) uv[i] = p.uv[w], set[i] = 1;
+      }
+      return std::pair(uv, set);
+    };
+    const auto [ua, sa] = on_seam(pa);
+    const auto [ub, sb] = on_seam(pb);
+    Eigen::Vector2d ca = Eigen::Vector2d::Zero(), cb = Eigen::Vector2d::Zero();
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < shared.size(); ++i)
+      if (sa[i] && sb[i]) ca += ua[i], cb += ub[i], ++n;
+    Eigen::Matrix2d r = Eigen::Matrix2d::Identity();
+    if (n > 0) {
+      ca /= static_cast<double>(n);
+      cb /= static_cast<double>(n);
+      Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+      for (std::size_t i = 0; i < shared.size(); ++i)
+        if (sa[i] && sb[i]) cov += (ua[i] - ca) * (ub[i] - cb).transpose();
+      r = internal::closest_rotation(cov);
+    }
+    std::vector<Eigen::Vector2d> points(pa.uv);
+    for (const Eigen::Vector2d& x : pb.uv) points.push_back(r * (x - cb) + ca);
+    Piece_shape shape;
+    shape.area = shape_[a].area + shape_[b].area;
+    shape.outline = std::max(0.0, shape_[a].outline + shape_[b].outline - 2 * seam_length);
+    std::tie(shape.hull_area, shape.hull_perimeter) = internal::convex_hull_area_perimeter(points);
+    if (shape.hull_area > 0) shape.solidity = std::min(1.0, shape.area / shape.hull_area);
+    if (shape.hull_perimeter > 0) shape.outline_ratio = shape.outline / shape.hull_perimeter;
+    return shape;
+  }
   bool alive(int p) const { return alive_[p] != 0; }
   std::size_t pieces() const { return pieces_.size(); }
   const Flattened_patch& piece(int p) const { return pieces_[p]; }
@@ -457,7 +517,13 @@ class Removal_state {
   void add_piece(Flattened_patch&& p) {
     const int id = static_cast<int>(pieces_.size());
     for (Face_index f : p.faces) face_piece_[f] = id;
+    {
+      const Patch_view view(mesh_, seams_, seam_vertices_, p.faces);
+      shape_.push_back(view.number_of_wedges() == p.uv.size() ? shape_policy_(view, p.uv) : Piece_shape{});
+    }
     perimeter_.push_back(perimeter_of(p));
+    width_.push_back(0);
+    width_version_.push_back(0);  // not measured yet
     pieces_.push_back(std::move(p));
     alive_.push_back(1);
     version_.push_back(0);
@@ -487,6 +553,13 @@ class Removal_state {
   const Tester& tester_;
   Seam_removal_options options_;
   std::vector<Flattened_patch> pieces_;
+  ShapePolicy shape_policy_;
+  double total_area_ = 0;
+
+  std::vector<Piece_shape> shape_;
+  mutable std::vector<double> width_;               // by width(), for version width_version_ − 1
+  mutable std::vector<std::size_t> width_version_;
+  mutable std::mutex width_mutex_;
   std::vector<Edge_index> seam_edges_;  // the current seams, kept in step by apply()
   std::vector<double> perimeter_;
   std::vector<char> alive_;
@@ -503,13 +576,15 @@ namespace internal {
 
 // An evaluation whose turn has come: counted (a test, or a merge refused untested), and
 // learnt from when it failed. Strategies call it in decision order.
-template <class Tester>
-void decide_evaluation(Removal_state<Tester>& state, const std::vector<Edge_index>& edges, int a, int b,
+template <class State>
+void decide_evaluation(State& state, const std::vector<Edge_index>& edges, int a, int b,
                        const Removal_evaluation& ev, Seam_removal_result& result) {
   if (ev.contains_failure) {
     ++result.rejected_containing_failure;
     return;
   }
+  if (ev.shape_refused) ++result.refused_for_shape;
+  if (ev.shape_refused && !ev.flattened) return;
   ++result.tests;
   if (ev.early_reject) ++result.rejected_early;
   if (!ev.passes) state.learn_failure(edges, a, b, ev);
@@ -520,8 +595,8 @@ void decide_evaluation(Removal_state<Tester>& state, const std::vector<Edge_inde
 //
 // `settled(a, b)` may say that the pieces on a segment's sides were already found not to
 // merge (in their current versions), so that the pass does not test that again.
-template <class Tester, class Importance, class Settled>
-void greedy_pass(Removal_state<Tester>& state, const Importance& importance,
+template <class State, class Importance, class Settled>
+void greedy_pass(State& state, const Importance& importance,
                  Seam_removal_result& result, const Settled& settled, std::size_t threads = 1) {
   // Segments are evaluated ahead, on the other threads, in the order the one-at-a-time pass
   // would take them; the first that passes is applied and the evaluations after it are
@@ -594,17 +669,29 @@ void greedy_pass(Removal_state<Tester>& state, const Importance& importance,
   });
 }
 
-// Tiny pieces: merge into the neighbour that passes with the lowest δ.
-template <class Tester, class Importance>
-void absorb_small_pieces(Removal_state<Tester>& state, const Importance& importance,
+// Scraps (fewer than small_piece_faces faces, or under small_piece_area of the surface):
+// each merges into the neighbour that passes and keeps shapes best (the least shape defect
+// added, then the lowest δ), the shape budget aside: a scrap left on the sheet is worse.
+template <class State, class Importance>
+void absorb_small_pieces(State& state, const Importance& importance,
                          const Seam_removal_options& options, Seam_removal_result& result) {
   std::set<std::pair<int, std::size_t>> tried;  // (piece, version)
+  auto small = [&](int p) {
+    return state.piece(p).faces.size() < options.small_piece_faces ||
+           state.piece(p).area < options.small_piece_area * state.total_area() ||
+           (options.min_piece_width > 0 && state.width(p) < options.min_piece_width);
+  };
   for (;;) {
     const std::vector<Removal_segment> segments = state.segments(importance);
+    // The smallest scrap first.
+    std::vector<int> order;
+    for (int p = 0; p < static_cast<int>(state.pieces()); ++p)
+      if (state.alive(p) && small(p) && !tried.count({p, state.version(p)})) order.push_back(p);
+    std::stable_sort(order.begin(), order.end(), [&](int x, int y) { return state.piece(x).area < state.piece(y).area; });
     bool merged = false;
-    for (int p = 0; p < static_cast<int>(state.pieces()) && !merged; ++p) {
-      if (!state.alive(p) || state.piece(p).faces.size() >= options.small_piece_faces) continue;
-      if (!tried.insert({p, state.version(p)}).second) continue;
+    for (std::size_t i = 0; i < order.size() && !merged; ++i) {
+      const int p = order[i];
+      tried.insert({p, state.version(p)});
       std::map<int, std::vector<Edge_index>> shared;
       for (const Removal_segment& s : segments) {
         if (s.hard || s.piece_a == s.piece_b) continue;
@@ -627,7 +714,8 @@ void absorb_small_pieces(Removal_state<Tester>& state, const Importance& importa
         const int q = neighbours[k].first;
         Removal_evaluation& ev = evaluations[k];
         ++result.tests;
-        if (ev.passes && (best < 0 || ev.delta < best_ev.delta)) {
+        if (ev.passes && (best < 0 || ev.defect_change < best_ev.defect_change ||
+                          (ev.defect_change == best_ev.defect_change && ev.delta < best_ev.delta))) {
           best = q;
           best_ev = std::move(ev);
         }
@@ -646,169 +734,191 @@ void absorb_small_pieces(Removal_state<Tester>& state, const Importance& importa
 /// The paper's greedy removal.
 struct Greedy_removal {
   static constexpr const char* name = "greedy";
-  template <class Tester, class Importance>
-  void operator()(Removal_state<Tester>& state, const Importance& importance,
+  template <class State, class Importance>
+  void operator()(State& state, const Importance& importance,
                   const Seam_removal_options& options, Seam_removal_result& result) const {
     internal::greedy_pass(state, importance, result, [](int, int) { return false; }, options.threads);
   }
 };
 
+namespace internal {
+
+// A neighbour of a piece, for merging: the seams they share, and the longest of them.
+struct Merge_neighbour {
+  int piece;
+  double shared_length = 0;
+  std::vector<Edge_index> all, longest;
+  double longest_length = 0;
+};
+// Piece p merging with neighbour n.
+struct Merge_attempt {
+  int p;
+  const Merge_neighbour* n;
+};
+using Merge_neighbours = std::map<int, std::map<int, Merge_neighbour>>;
+
+// Merges in sweeps: every open attempt in the order `order` gives (order(state, neighbours,
+// open) returns the attempts for which open(attempt) holds), the first of a piece's that passes
+// applied; pieces merged in a sweep wait for the next; sweeps repeat until one merges nothing.
+// An attempt removes all the seams the two pieces share, then, if that fails (not by the
+// bound), only the longest. Attempts are evaluated a few ahead, in parallel; decisions are
+// taken in order, so the result does not depend on the thread count.
+template <class State, class Importance, class Order>
+void merge_in_sweeps(State& state, const Importance& importance, const Seam_removal_options& options,
+                     Seam_removal_result& result, const Order& order) {
+  using Neighbour = Merge_neighbour;
+  using Attempt = Merge_attempt;
+  using Key = std::tuple<int, std::size_t, int, std::size_t>;
+  std::set<Key> tried;  // merges that failed, in those versions
+  // An attempt is "all shared seams", then, if that fails (not by the bound), "the longest
+  // shared seam" alone: one evaluation or two, in that order.
+  using Outcome = std::vector<Removal_evaluation>;
+  // `versions`: those of a and b when an evaluation ahead was launched (null at its turn).
+  auto evaluate_steps = [&state](const std::vector<Edge_index>& all, const std::vector<Edge_index>& longest,
+                                 int a, int b, const std::pair<std::size_t, std::size_t>* versions) {
+    Outcome steps{state.evaluate_in_versions(all, a, b, versions)};
+    const Removal_evaluation& first = steps.front();
+    if (!first.outdated && !first.passes && !first.early_reject && longest.size() < all.size())
+      steps.push_back(state.evaluate_in_versions(longest, a, b, versions));
+    return steps;
+  };
+  auto pieces_of = [](const Attempt& t) {
+    return std::pair(std::min(t.p, t.n->piece), std::max(t.p, t.n->piece));
+  };
+  auto edges_of = [](const Attempt& t, std::size_t step) { return step == 0 ? &t.n->all : &t.n->longest; };
+  // Evaluated ahead of its turn, an attempt may have missed a merge or a failure learnt
+  // since: then it is evaluated again at its turn, so that every decision and count is the
+  // serial one.
+  auto still_valid = [&](const Outcome& steps, const Attempt& t) {
+    const auto [a, b] = pieces_of(t);
+    for (std::size_t k = 0; k < steps.size(); ++k)
+      if (!state.still_valid(steps[k], *edges_of(t, k), a, b)) return false;
+    return true;
+  };
+  using Job = Speculative_job<Outcome>;
+  run_with_threads(options.threads, [&] {
+    Speculation speculation(options.threads != 1);
+    // Attempts evaluated ahead: four per thread (Triceratops, removal on two threads).
+    const std::size_t window =
+        speculation.parallel() ? 4 * (options.threads == 0 ? worker_count() : options.threads) : 1;
+    for (;;) {
+      const std::vector<Removal_segment> segments = state.segments(importance);
+      std::map<int, std::map<int, Neighbour>> neighbours;
+      for (const auto& s : segments) {
+        if (s.hard || s.piece_a == s.piece_b) continue;
+        for (int side = 0; side < 2; ++side) {
+          const int p = side ? s.piece_b : s.piece_a, q = side ? s.piece_a : s.piece_b;
+          Neighbour& n = neighbours[p][q];
+          n.piece = q;
+          n.shared_length += s.length;
+          n.all.insert(n.all.end(), s.edges.begin(), s.edges.end());
+          if (s.length > n.longest_length) {
+            n.longest_length = s.length;
+            n.longest = s.edges;
+          }
+        }
+      }
+      auto key_of = [&](const Attempt& t) {
+        const auto [a, b] = pieces_of(t);
+        return Key(a, state.version(a), b, state.version(b));
+      };
+      // Every attempt still open, in the strategy's decision order. The first that passes is
+      // applied; evaluating ahead does not change which. p with q and q with p are the same
+      // merge (the same edges, in the same order).
+      const std::vector<Attempt> attempts =
+          order(state, neighbours, [&](const Attempt& t) { return !tried.count(key_of(t)); });
+      bool merged = false;
+      std::set<int> changed;  // pieces merged in this sweep: their attempts wait for the next
+      auto stale = [&](const Attempt& t) { return changed.count(t.p) || changed.count(t.n->piece); };
+      auto open = [&](const Attempt& t) { return !stale(t) && !tried.count(key_of(t)); };
+      std::map<Key, std::shared_ptr<Job>> ahead;  // one job per merge, launched in order
+      auto job_of = [&](const Attempt& t) {
+        auto& job = ahead[key_of(t)];
+        if (!job) {
+          const auto [a, b] = pieces_of(t);
+          // The job's own copies of the edges: it may outlive this sweep's lists.
+          const std::pair versions(state.version(a), state.version(b));
+          job = std::make_shared<Job>([&evaluate_steps, all = t.n->all, longest = t.n->longest, a = a, b = b,
+                                       versions](Outcome& steps) {
+            try {
+              steps = evaluate_steps(all, longest, a, b, &versions);
+            } catch (...) {  // evaluated again at its turn, where the error is reported
+              steps.assign(1, Removal_evaluation());
+              steps.front().outdated = true;
+            }
+          });
+          speculation.launch(job);
+        }
+        return job;
+      };
+      for (std::size_t next = 0; next < attempts.size(); ++next) {
+        const Attempt& t = attempts[next];
+        if (!open(t)) continue;
+        const std::shared_ptr<Job> job = job_of(t);
+        // The next open attempts are launched too, and run here while a worker runs this one.
+        std::vector<std::shared_ptr<Job>> upcoming;
+        for (std::size_t i = next + 1; i < attempts.size() && upcoming.size() + 1 < window; ++i)
+          if (open(attempts[i])) upcoming.push_back(job_of(attempts[i]));
+        Speculation::finish(*job, [&] {
+          for (const auto& other : upcoming)
+            if (other->try_run()) return true;
+          return false;
+        });
+        Outcome steps = std::move(job->result());
+        ahead.erase(key_of(t));
+        const auto [a, b] = pieces_of(t);
+        if (!still_valid(steps, t)) steps = evaluate_steps(t.n->all, t.n->longest, a, b, nullptr);
+        for (std::size_t k = 0; k < steps.size(); ++k)
+          decide_evaluation(state, *edges_of(t, k), a, b, steps[k], result);
+        Removal_evaluation& last = steps.back();
+        if (!last.passes) {
+          tried.insert(key_of(t));
+          continue;
+        }
+        state.apply(*edges_of(t, steps.size() - 1), a, b, std::move(last));
+        ++result.removed_segments;
+        merged = true;
+        changed.insert(t.p);
+        changed.insert(t.n->piece);
+        for (const auto& [key, other] : ahead)  // stale now: not worth starting
+          if (changed.count(std::get<0>(key)) || changed.count(std::get<2>(key))) other->cancel();
+      }
+      for (const auto& [key, job] : ahead) job->cancel();  // for pieces that have changed
+      if (!merged) break;
+    }
+  });
+}
+
+}  // namespace internal
+
 /// Merges small pieces first, in sweeps: each piece, smallest (by area) first, tries its
 /// neighbours, smallest first, and takes the first merge that passes; pieces merged in a sweep
 /// wait for the next sweep; sweeps repeat until one merges nothing. This addresses the paper's
 /// observation (§4, "Limitation") that greedy removal strands small pieces among large ones
-/// that can no longer merge. Merges are evaluated a few ahead, in parallel; the first passing
-/// one in order wins, so the result does not depend on the thread count. Then the greedy pass,
-/// for darts and what remains.
+/// that can no longer merge. Then the greedy pass, for darts and what remains.
 struct Smallest_first_removal {
   static constexpr const char* name = "smallest";
-  template <class Tester, class Importance>
-  void operator()(Removal_state<Tester>& state, const Importance& importance,
+  template <class State, class Importance>
+  void operator()(State& state, const Importance& importance,
                   const Seam_removal_options& options, Seam_removal_result& result) const {
-    struct Neighbour {
-      int piece;
-      double shared_length = 0;
-      std::vector<Edge_index> all, longest;
-      double longest_length = 0;
-    };
-    struct Attempt {  // piece p merging with neighbour n, in the order they are decided
-      int p;
-      const Neighbour* n;
-    };
-    using Key = std::tuple<int, std::size_t, int, std::size_t>;
-    std::set<Key> tried;  // merges that failed, in those versions
-    // An attempt is "all shared seams", then, if that fails (not by the bound), "the longest
-    // shared seam" alone: one evaluation or two, in that order.
-    using Outcome = std::vector<Removal_evaluation>;
-    // `versions`: those of a and b when an evaluation ahead was launched (null at its turn).
-    auto evaluate_steps = [&state](const std::vector<Edge_index>& all, const std::vector<Edge_index>& longest,
-                                   int a, int b, const std::pair<std::size_t, std::size_t>* versions) {
-      Outcome steps{state.evaluate_in_versions(all, a, b, versions)};
-      const Removal_evaluation& first = steps.front();
-      if (!first.outdated && !first.passes && !first.early_reject && longest.size() < all.size())
-        steps.push_back(state.evaluate_in_versions(longest, a, b, versions));
-      return steps;
-    };
-    auto pieces_of = [](const Attempt& t) {
-      return std::pair(std::min(t.p, t.n->piece), std::max(t.p, t.n->piece));
-    };
-    auto edges_of = [](const Attempt& t, std::size_t step) { return step == 0 ? &t.n->all : &t.n->longest; };
-    // Evaluated ahead of its turn, an attempt may have missed a merge or a failure learnt
-    // since: then it is evaluated again at its turn, so that every decision and count is the
-    // serial one.
-    auto still_valid = [&](const Outcome& steps, const Attempt& t) {
-      const auto [a, b] = pieces_of(t);
-      for (std::size_t k = 0; k < steps.size(); ++k)
-        if (!state.still_valid(steps[k], *edges_of(t, k), a, b)) return false;
-      return true;
-    };
-    using Job = internal::Speculative_job<Outcome>;
-    internal::run_with_threads(options.threads, [&] {
-      internal::Speculation speculation(options.threads != 1);
-      // Attempts evaluated ahead: four per thread (Triceratops, removal on two threads).
-      const std::size_t window =
-          speculation.parallel() ? 4 * (options.threads == 0 ? internal::worker_count() : options.threads) : 1;
-      for (;;) {
-        const std::vector<Removal_segment> segments = state.segments(importance);
-        std::map<int, std::map<int, Neighbour>> neighbours;
-        for (const auto& s : segments) {
-          if (s.hard || s.piece_a == s.piece_b) continue;
-          for (int side = 0; side < 2; ++side) {
-            const int p = side ? s.piece_b : s.piece_a, q = side ? s.piece_a : s.piece_b;
-            Neighbour& n = neighbours[p][q];
-            n.piece = q;
-            n.shared_length += s.length;
-            n.all.insert(n.all.end(), s.edges.begin(), s.edges.end());
-            if (s.length > n.longest_length) {
-              n.longest_length = s.length;
-              n.longest = s.edges;
-            }
-          }
-        }
-        std::vector<int> order;
-        for (const auto& [p, list] : neighbours) order.push_back(p);
-        std::stable_sort(order.begin(), order.end(), [&](int x, int y) {
-          return state.piece(x).area < state.piece(y).area;
+    internal::merge_in_sweeps(state, importance, options, result,
+                              [](const State& s, const internal::Merge_neighbours& neighbours, const auto& open) {
+      std::vector<int> pieces;
+      for (const auto& [p, list] : neighbours) pieces.push_back(p);
+      std::stable_sort(pieces.begin(), pieces.end(), [&](int x, int y) { return s.piece(x).area < s.piece(y).area; });
+      std::vector<internal::Merge_attempt> attempts;
+      for (int p : pieces) {
+        std::vector<const internal::Merge_neighbour*> list;
+        for (const auto& [q, n] : neighbours.at(p)) list.push_back(&n);
+        // Small with small: the smallest neighbour first (measured against the longest shared
+        // seam first: fewer pieces on four of the six meshes, and never more than greedy).
+        std::stable_sort(list.begin(), list.end(), [&](const auto* x, const auto* y) {
+          return s.piece(x->piece).area < s.piece(y->piece).area;
         });
-        // Every attempt still open, in decision order: smallest piece first, smallest
-        // neighbour first. The first that passes is applied; evaluating ahead does not change
-        // which. p with q and q with p are the same merge (the same edges, in the same order).
-        auto key_of = [&](const Attempt& t) {
-          const auto [a, b] = pieces_of(t);
-          return Key(a, state.version(a), b, state.version(b));
-        };
-        std::vector<Attempt> attempts;
-        for (int p : order) {
-          std::vector<const Neighbour*> list;
-          for (const auto& [q, n] : neighbours[p]) list.push_back(&n);
-          // Small with small: the smallest neighbour first (measured against the longest shared
-          // seam first: fewer pieces on four of the six meshes, and never more than greedy).
-          std::stable_sort(list.begin(), list.end(), [&](const Neighbour* x, const Neighbour* y) {
-            return state.piece(x->piece).area < state.piece(y->piece).area;
-          });
-          for (const Neighbour* n : list) {
-            if (!tried.count(key_of({p, n}))) attempts.push_back({p, n});
-          }
-        }
-        bool merged = false;
-        std::set<int> changed;  // pieces merged in this sweep: their attempts wait for the next
-        auto stale = [&](const Attempt& t) { return changed.count(t.p) || changed.count(t.n->piece); };
-        auto open = [&](const Attempt& t) { return !stale(t) && !tried.count(key_of(t)); };
-        std::map<Key, std::shared_ptr<Job>> ahead;  // one job per merge, launched in order
-        auto job_of = [&](const Attempt& t) {
-          auto& job = ahead[key_of(t)];
-          if (!job) {
-            const auto [a, b] = pieces_of(t);
-            // The job's own copies of the edges: it may outlive this sweep's lists.
-            const std::pair versions(state.version(a), state.version(b));
-            job = std::make_shared<Job>([&evaluate_steps, all = t.n->all, longest = t.n->longest, a = a, b = b,
-                                         versions](Outcome& steps) {
-              try {
-                steps = evaluate_steps(all, longest, a, b, &versions);
-              } catch (...) {  // evaluated again at its turn, where the error is reported
-                steps.assign(1, Removal_evaluation());
-                steps.front().outdated = true;
-              }
-            });
-            speculation.launch(job);
-          }
-          return job;
-        };
-        for (std::size_t next = 0; next < attempts.size(); ++next) {
-          const Attempt& t = attempts[next];
-          if (!open(t)) continue;
-          const std::shared_ptr<Job> job = job_of(t);
-          // The next open attempts are launched too, and run here while a worker runs this one.
-          std::vector<std::shared_ptr<Job>> upcoming;
-          for (std::size_t i = next + 1; i < attempts.size() && upcoming.size() + 1 < window; ++i)
-            if (open(attempts[i])) upcoming.push_back(job_of(attempts[i]));
-          internal::Speculation::finish(*job, [&] {
-            for (const auto& other : upcoming)
-              if (other->try_run()) return true;
-            return false;
-          });
-          Outcome steps = std::move(job->result());
-          ahead.erase(key_of(t));
-          const auto [a, b] = pieces_of(t);
-          if (!still_valid(steps, t)) steps = evaluate_steps(t.n->all, t.n->longest, a, b, nullptr);
-          for (std::size_t k = 0; k < steps.size(); ++k)
-            internal::decide_evaluation(state, *edges_of(t, k), a, b, steps[k], result);
-          Removal_evaluation& last = steps.back();
-          if (!last.passes) {
-            tried.insert(key_of(t));
-            continue;
-          }
-          state.apply(*edges_of(t, steps.size() - 1), a, b, std::move(last));
-          ++result.removed_segments;
-          merged = true;
-          changed.insert(t.p);
-          changed.insert(t.n->piece);
-          for (const auto& [key, other] : ahead)  // stale now: not worth starting
-            if (changed.count(std::get<0>(key)) || changed.count(std::get<2>(key))) other->cancel();
-        }
-        for (const auto& [key, job] : ahead) job->cancel();  // for pieces that have changed
-        if (!merged) break;
+        for (const internal::Merge_neighbour* n : list)
+          if (open(internal::Merge_attempt{p, n})) attempts.push_back({p, n});
       }
+      return attempts;
     });
     // Seam by seam: a pair that failed as a whole may still lose one seam (measured: two to
     // five more removals per mesh).
@@ -816,44 +926,89 @@ struct Smallest_first_removal {
   }
 };
 
-/// True when S models RemovalStrategy for testers of type Tester and importance Importance.
-template <class S, class Tester, class Importance, class = void>
+/// Merges the pieces whose merge keeps shapes best first, in sweeps as Smallest_first_removal
+/// does: every pair of neighbours ranked by the shape defect the merge would add, predicted
+/// from the two layouts side by side (Removal_state::predicted_shape(); a scrap joining a large
+/// piece adds little, an arm much), smaller merged pieces first where that ties. Then the
+/// greedy pass. With the shape budget, the pieces grow where they stay compact.
+struct Compact_first_removal {
+  static constexpr const char* name = "compact";
+  template <class State, class Importance>
+  void operator()(State& state, const Importance& importance,
+                  const Seam_removal_options& options, Seam_removal_result& result) const {
+    internal::merge_in_sweeps(state, importance, options, result,
+                              [](const State& s, const internal::Merge_neighbours& neighbours, const auto& open) {
+      struct Ranked {
+        double defect, area;
+        internal::Merge_attempt attempt;
+      };
+      std::vector<Ranked> ranked;
+      for (const auto& [p, list] : neighbours)
+        for (const auto& [q, n] : list) {
+          if (q < p) continue;  // the same merge as p with q
+          const internal::Merge_attempt t{p, &n};
+          if (!open(t)) continue;
+          ranked.push_back({s.defect_change(p, q, s.predicted_shape(p, q, n.all)),
+                            s.piece(p).area + s.piece(q).area, t});
+        }
+      std::stable_sort(ranked.begin(), ranked.end(), [](const Ranked& x, const Ranked& y) {
+        return x.defect < y.defect || (x.defect == y.defect && x.area < y.area);
+      });
+      std::vector<internal::Merge_attempt> attempts;
+      for (const Ranked& r : ranked) attempts.push_back(r.attempt);
+      return attempts;
+    });
+    internal::greedy_pass(state, importance, result, [](int, int) { return false; }, options.threads);
+  }
+};
+
+/// True when S models RemovalStrategy for testers of type Tester, importance Importance and
+/// shape policy ShapePolicy.
+template <class S, class Tester, class Importance, class ShapePolicy = Compact_shape, class = void>
 struct is_removal_strategy : std::false_type {};
-template <class S, class Tester, class Importance>
+template <class S, class Tester, class Importance, class ShapePolicy>
 struct is_removal_strategy<
-    S, Tester, Importance,
-    std::void_t<decltype(std::declval<const S&>()(std::declval<Removal_state<Tester>&>(),
+    S, Tester, Importance, ShapePolicy,
+    std::void_t<decltype(std::declval<const S&>()(std::declval<Removal_state<Tester, ShapePolicy>&>(),
                                                  std::declval<const Importance&>(),
                                                  std::declval<const Seam_removal_options&>(),
                                                  std::declval<Seam_removal_result&>())),
                 decltype(std::string(S::name))>> : std::true_type {};
 
 /// Removes the seams that developability does not need from `seams` (and `seam_vertices`),
-/// starting from `pieces` (generate_local_seams(): every piece a disc that passes). Every
-/// piece that remains passes `tester` at `options.test`; hard seams stay.
+/// starting from `pieces` (generate_local_seams(): every piece a disc that passes), weighing
+/// the pieces' shapes with `shape_policy` (Seam_removal_options::shape_budget). Every piece
+/// that remains passes `tester` at `options.test`; hard seams stay.
 /// \pre the pieces are exactly the patches of `seams`.
-template <class Tester, class Strategy = Smallest_first_removal, class Importance = Mean_unnaturalness>
+template <class Tester, class Strategy = Compact_first_removal, class Importance = Mean_unnaturalness,
+          class ShapePolicy = Compact_shape>
 Seam_removal_result remove_seams(const Surface_mesh& mesh, Seam_edge_map seams,
                                  Seam_vertex_map seam_vertices,
                                  Surface_mesh::Property_map<Edge_index, bool> hard_seams,
                                  Edge_weight_map weights, std::vector<Flattened_patch> pieces,
                                  const Tester& tester, const Seam_removal_options& options = {},
                                  const Strategy& strategy = {}, const Importance& importance = {},
-                                 const Progress_callback& progress = {}) {
+                                 const Progress_callback& progress = {}, const ShapePolicy& shape_policy = {}) {
   PLUSHSEG_REQUIRE_DEVELOPABILITY_TESTER(Tester);
+  PLUSHSEG_REQUIRE_PIECE_SHAPE_POLICY(ShapePolicy);
   static_assert(is_segment_importance_v<Importance>,
                 "a segment importance needs a const call operator (const Surface_mesh&, const "
                 "std::vector<Halfedge_index>&, Edge_weight_map) returning double "
                 "(see docs/concepts.md)");
-  static_assert(is_removal_strategy<Strategy, Tester, Importance>::value,
+  static_assert(is_removal_strategy<Strategy, Tester, Importance, ShapePolicy>::value,
                 "a removal strategy needs `static constexpr const char* name` and a const call "
-                "operator (Removal_state<Tester>&, const Importance&, const "
+                "operator (Removal_state<Tester, ShapePolicy>&, const Importance&, const "
                 "Seam_removal_options&, Seam_removal_result&) (see docs/concepts.md)");
   Seam_removal_result result;
   result.strategy = Strategy::name;
+  result.shape_budget = options.shape_budget;
+  if constexpr (std::is_same_v<ShapePolicy, Compact_shape>) {
+    result.min_solidity = shape_policy.min_solidity;
+    result.max_outline_ratio = shape_policy.max_outline_ratio;
+  }
   internal::report_progress(progress, "seam removal", 0.0);
-  Removal_state<Tester> state(mesh, seams, seam_vertices, hard_seams, weights,
-                                        std::move(pieces), tester, options);
+  Removal_state<Tester, ShapePolicy> state(mesh, seams, seam_vertices, hard_seams, weights, std::move(pieces), tester,
+                                           options, shape_policy);
   {
     const auto before = state.segments(importance);
     result.segments_before = before.size();
@@ -862,8 +1017,8 @@ Seam_removal_result remove_seams(const Surface_mesh& mesh, Seam_edge_map seams,
   strategy(state, importance, options, result);
   internal::report_progress(progress, "seam removal", 0.9);
   internal::absorb_small_pieces(state, importance, options, result);
-  result.segments_after = state.segments(importance).size();
   result.pieces = state.take_pieces();
+  result.segments_after = extract_seam_segments(mesh, seams).size();
   internal::report_progress(progress, "seam removal", 1.0);
   return result;
 }

@@ -1,12 +1,15 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 //
-// Stage 9b of DESIGN.md: straightening the seams that local seams left. A local seam follows
-// an isoline of the area change snapped to mesh edges, or a chord: on a triangle mesh such a
-// cut zigzags from face to face, which a maker sees as a saw-tooth outline that is hard to cut
-// and sew. Between the same two junctions, the cheapest path under the appearance weight W
-// through the two pieces it separates is the seam a designer would draw; it replaces the old
-// one when both new pieces still pass the developability test. Pieces, junctions and hard
-// seams stay as they are; only the path between two junctions moves.
+// Stage 9c of DESIGN.md: re-routing the seams between the final pieces. However the cuts
+// were chosen, a seam is a chain of mesh edges, and where the triangulation does not run along
+// it, it steps from edge to edge: a saw-tooth outline that is hard to cut and sew. Between the
+// same two junctions, each seam segment is re-traced as the edge path that follows a smooth
+// version of it (the old path smoothed with its ends fixed, as a pattern maker would draw it
+// through the same places; Seam_path_objective::smooth, the default) or, as before, the
+// cheapest path under the appearance weight W (Seam_path_objective::cheapest), within a
+// corridor of the old one, and replaces it when both new pieces still pass the developability
+// test. Pieces, junctions and hard seams stay as they are; only the path between two junctions
+// moves.
 #pragma once
 
 #include <plushseg/developability.h>
@@ -28,10 +31,25 @@
 
 namespace plushseg {
 
+/// What a re-traced seam path is chosen for.
+enum class Seam_path_objective {
+  smooth,   ///< the edge path nearest the old path smoothed (ends fixed): as smooth as the mesh allows
+  cheapest  ///< the cheapest path under W: as natural as W says
+};
+
 struct Seam_straightening_options {
   Developability_options test;
-  /// A new path is tried only if it costs (sum of W) at most this fraction of the old one.
+  Seam_path_objective objective = Seam_path_objective::smooth;
+  /// cheapest: a new path is tried only if it costs (sum of W) at most this fraction of the
+  /// old one.
   double max_cost_ratio = 0.9;
+  /// smooth: a new path is tried only if its roughness (length over the length of its smoothed
+  /// version, as ../shared/tools/eval_patterns.py measures seam jaggedness) is at least this
+  /// much lower than the old one's.
+  double min_roughness_gain = 0.005;
+  /// smooth: rounds of Taubin smoothing (λ = 0.5, μ = −0.53) of the old path that give the
+  /// curve to follow.
+  std::size_t smoothing_rounds = 10;
   /// The new path stays within this many rings of faces around the old one: it smooths the
   /// seam without reshaping the pieces (which would then fail the test more often than not).
   std::size_t corridor_rings = 2;
@@ -48,26 +66,12 @@ struct Seam_straightening_result {
   std::size_t straightened = 0;   ///< moved: both new pieces passed
   std::size_t tests = 0;
   double cost_before = 0, cost_after = 0;  ///< sum of W over all moved segments
+  /// Over all moved segments: their length, and their length after smoothing, before and after.
+  double length_before = 0, smoothed_length_before = 0, length_after = 0, smoothed_length_after = 0;
 };
 
 
 namespace internal {
-
-// Vertices on a seam of an edge map, found from the edges around them.
-template <class SeamMap>
-struct Seam_vertices_of {
-  using key_type = Vertex_index;
-  using value_type = bool;
-  using reference = bool;
-  using category = boost::readable_property_map_tag;
-  const Surface_mesh* mesh;
-  SeamMap seams;
-  friend bool get(const Seam_vertices_of& m, Vertex_index v) {
-    for (Halfedge_index h : CGAL::halfedges_around_target(m.mesh->halfedge(v), *m.mesh))
-      if (get(m.seams, m.mesh->edge(h))) return true;
-    return false;
-  }
-};
 
 // What trying to straighten one segment gave; `moved` with the two new pieces.
 struct Straightening_try {
@@ -77,9 +81,38 @@ struct Straightening_try {
   bool retry = false;    // tried ahead and threw: to be tried again at its turn
   std::size_t tests = 0;
   double old_cost = 0, new_cost = 0;
+  double old_length = 0, old_smoothed = 0, new_length = 0, new_smoothed = 0;
   std::vector<Halfedge_index> old_path, path;
   Flattened_patch pieces[2];  // a's, then b's
 };
+
+// The polyline smoothed by `rounds` Taubin rounds (a step of λ = 0.5 towards the neighbours'
+// mean, then one of μ = −0.53), its ends fixed: smooth without shrinking.
+inline std::vector<Point_3> smoothed_polyline(std::vector<Point_3> points, std::size_t rounds) {
+  if (points.size() < 3) return points;
+  std::vector<Point_3> next = points;
+  for (std::size_t r = 0; r < rounds; ++r)
+    for (const double step : {0.5, -0.53}) {
+      for (std::size_t i = 1; i + 1 < points.size(); ++i) {
+        const Point_3 mid = CGAL::midpoint(points[i - 1], points[i + 1]);
+        next[i] = points[i] + step * (mid - points[i]);
+      }
+      std::swap(points, next);
+    }
+  return points;
+}
+
+inline double polyline_length(const std::vector<Point_3>& points) {
+  double length = 0;
+  for (std::size_t i = 1; i < points.size(); ++i) length += std::sqrt(CGAL::squared_distance(points[i - 1], points[i]));
+  return length;
+}
+
+inline std::vector<Point_3> path_points(const Surface_mesh& mesh, const std::vector<Halfedge_index>& path) {
+  std::vector<Point_3> points{mesh.point(mesh.source(path.front()))};
+  for (Halfedge_index h : path) points.push_back(mesh.point(mesh.target(h)));
+  return points;
+}
 
 // Tries one segment between pieces a and b on the given state (the seams, the piece of every
 // face, and the two pieces' flattenings), changing none of it.
@@ -131,11 +164,40 @@ Straightening_try try_straightening(const Surface_mesh& mesh, SeamMap seams, con
     }
     return true;
   };
-  const std::vector<Halfedge_index> path =
-      cheapest_path(mesh, s, t, edge_allowed, vertex_allowed, [&](Edge_index e) { return get(weights, e); });
+  const std::vector<Point_3> old_points = path_points(mesh, segment);
+  out.old_length = polyline_length(old_points);
+  out.old_smoothed = polyline_length(smoothed_polyline(old_points, options.smoothing_rounds));
+  std::vector<Halfedge_index> path;
+  if (options.objective == Seam_path_objective::cheapest) {
+    path = cheapest_path(mesh, s, t, edge_allowed, vertex_allowed, [&](Edge_index e) { return get(weights, e); });
+  } else {
+    // Follow the smoothed old path: an edge's length, more the farther it strays from it.
+    const std::vector<Point_3> curve = smoothed_polyline(old_points, options.smoothing_rounds);
+    const double spacing = out.old_length / static_cast<double>(segment.size());
+    auto distance_to_curve = [&](const Point_3& p) {
+      double best = std::numeric_limits<double>::infinity();
+      for (std::size_t i = 1; i < curve.size(); ++i)
+        best = std::min(best, CGAL::squared_distance(p, Kernel::Segment_3(curve[i - 1], curve[i])));
+      return std::sqrt(best);
+    };
+    path = cheapest_path(mesh, s, t, edge_allowed, vertex_allowed, [&](Edge_index e) {
+      const Point_3 &p = mesh.point(mesh.vertex(e, 0)), &q = mesh.point(mesh.vertex(e, 1));
+      const double off = distance_to_curve(CGAL::midpoint(p, q)) / spacing;
+      return std::sqrt(CGAL::squared_distance(p, q)) * (1 + off * off);
+    });
+  }
   if (path.empty()) return out;
   for (Halfedge_index h : path) out.new_cost += get(weights, mesh.edge(h));
-  if (!(out.new_cost <= options.max_cost_ratio * out.old_cost)) return out;
+  const std::vector<Point_3> new_points = path_points(mesh, path);
+  out.new_length = polyline_length(new_points);
+  out.new_smoothed = polyline_length(smoothed_polyline(new_points, options.smoothing_rounds));
+  if (options.objective == Seam_path_objective::cheapest) {
+    if (!(out.new_cost <= options.max_cost_ratio * out.old_cost)) return out;
+  } else {
+    const double old_roughness = out.old_smoothed > 0 ? out.old_length / out.old_smoothed : 1.0;
+    const double new_roughness = out.new_smoothed > 0 ? out.new_length / out.new_smoothed : 1.0;
+    if (!(new_roughness <= old_roughness - options.min_roughness_gain) || path == segment) return out;
+  }
   out.tried = true;
   // The seams with the path moved; then the two pieces' faces split along it.
   std::vector<Edge_index> new_edges;
@@ -326,6 +388,10 @@ Seam_straightening_result straighten_seams(const Surface_mesh& mesh, Seam_edge_m
         ++moved_this_pass;
         result.cost_before += tried.old_cost;
         result.cost_after += tried.new_cost;
+        result.length_before += tried.old_length;
+        result.smoothed_length_before += tried.old_smoothed;
+        result.length_after += tried.new_length;
+        result.smoothed_length_after += tried.new_smoothed;
       }
       for (const Ahead& a : ahead)
         if (a.job) a.job->cancel();
