@@ -96,18 +96,20 @@ int main(int argc, char** argv) {
   std::vector<std::string> models = {"triceratops.off", "bear.off", "cow.off", "dino.off", "elephant.off",
                                      "stuffedtoy.obj", "spot.obj", "armadillo.off"};
   int repeat = 5;
-  std::string json_path = "paper_table.json", tester = "arap", strategy = "smallest";
+  std::string json_path = "paper_table.json", tester = "arap", strategy = "compact";
   app.add_option("--data", data_dir, "Directory of the models")->capture_default_str();
   app.add_option("--models", models, "Model files in that directory")->capture_default_str();
   app.add_option("--repeat", repeat, "Runs per model; the median is reported")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--json", json_path, "Where to write the table as JSON")->capture_default_str();
   app.add_option("--tester", tester, "Developability tester")->check(CLI::IsMember({"arap", "lpfb"}))->capture_default_str();
-  app.add_option("--strategy", strategy, "Seam removal strategy")->check(CLI::IsMember({"smallest", "greedy"}))->capture_default_str();
+  app.add_option("--strategy", strategy, "Seam removal strategy")->check(CLI::IsMember({"compact", "smallest", "greedy"}))->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   Developable_patch_options test;
   test.tester = tester == "lpfb" ? Tester_kind::lpfb : Tester_kind::arap;
-  const Strategy_kind kind = strategy == "greedy" ? Strategy_kind::greedy : Strategy_kind::smallest;
+  const Strategy_kind kind = strategy == "greedy"     ? Strategy_kind::greedy
+                            : strategy == "smallest" ? Strategy_kind::smallest
+                                                     : Strategy_kind::compact;
 
   nlohmann::json rows = nlohmann::json::array();
   std::printf("%-12s %7s %7s %9s %9s %9s %6s %7s %6s  %s\n", "model", "verts", "faces", "seams s", "removal s",

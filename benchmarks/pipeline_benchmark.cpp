@@ -35,7 +35,7 @@ const bool registered = [] {
   for (const char* name : {"triceratops.off", "bear.off", "cow.off", "dino.off", "stuffedtoy.obj", "spot.obj"}) {
     const std::string n(name);
     const std::string tag = n.substr(0, n.find('.'));
-    for (Strategy_kind k : {Strategy_kind::smallest, Strategy_kind::greedy})
+    for (Strategy_kind k : {Strategy_kind::compact, Strategy_kind::smallest, Strategy_kind::greedy})
       benchmark::RegisterBenchmark(("pipeline/" + tag + "/" + strategy_name(k)).c_str(),
                                    [n, k](benchmark::State& s) { whole_pipeline(s, n, k); })
           ->Unit(benchmark::kMillisecond)

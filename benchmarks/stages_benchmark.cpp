@@ -147,7 +147,7 @@ const bool registered = [] {
           ->UseRealTime();
     };
     add("local_seams", [n](benchmark::State& s) { local_seams(s, n); });
-    for (Strategy_kind k : {Strategy_kind::smallest, Strategy_kind::greedy})
+    for (Strategy_kind k : {Strategy_kind::compact, Strategy_kind::smallest, Strategy_kind::greedy})
       add(std::string("seam_removal_") + strategy_name(k), [n, k](benchmark::State& s) { seam_removal(s, n, k); });
     add("seam_straightening", [n](benchmark::State& s) { seam_straightening(s, n); });
     add("final_flattening", [n](benchmark::State& s) { final_flattening(s, n); });

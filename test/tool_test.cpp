@@ -129,6 +129,10 @@ TEST(Tool, ExitCodesAndOneLineErrors) {
       {tri + " --no-such-option", 2, "no-such-option"},
       {tri + " --stop-after nothing", 2, "stop-after"},
       {tri + " --alpha -1", 2, "alpha"},
+      {tri + " --shape-budget -1", 2, "shape-budget"},
+      {tri + " --max-outline-ratio -0.5", 2, "max-outline-ratio"},
+      {tri + " --split zigzag", 2, "split"},
+      {tri + " --strategy sideways", 2, "strategy"},
       {dir.file("missing.off"), 3, "no such file"},
       {dir.write("empty.off", ""), 3, "the file is empty"},
       {dir.write("mesh.txt", "OFF\n"), 3, "unsupported file type"},
@@ -292,6 +296,51 @@ TEST(Tool, FullRunWritesATrueSizeSewingSheet) {
   EXPECT_NEAR(pieces, surface * scale * scale, 1e-3 * pieces);
   EXPECT_EQ(fabric, sheet["fabric_pieces"].get<std::size_t>());
   EXPECT_EQ(fabric, report["pieces"]["count"].get<std::size_t>());
+
+  // Every piece's shape, and the totals over them, as the evaluator measures them.
+  const auto& shape = report["pieces"]["shape"];
+  double solidity_min = 1, outline_max = 1, width_min = 1e300;
+  std::size_t spiky = 0;
+  for (const auto& piece : report["pieces"]["list"]) {
+    const double solidity = piece["solidity"].get<double>(), outline = piece["outline_ratio"].get<double>();
+    EXPECT_GT(solidity, 0);
+    EXPECT_LE(solidity, 1 + 1e-9);
+    EXPECT_GE(outline, 1 - 1e-9);
+    EXPECT_GT(piece["width_mm"].get<double>(), 0);
+    if (!piece["narrowest_neck_mm"].is_null())
+      EXPECT_GE(piece["narrowest_neck_mm"].get<double>(), 0);
+    solidity_min = std::min(solidity_min, solidity);
+    outline_max = std::max(outline_max, outline);
+    width_min = std::min(width_min, piece["width_mm"].get<double>());
+    spiky += solidity < 0.6;
+  }
+  EXPECT_DOUBLE_EQ(shape["solidity_min"].get<double>(), solidity_min);
+  EXPECT_DOUBLE_EQ(shape["outline_ratio_max"].get<double>(), outline_max);
+  EXPECT_DOUBLE_EQ(shape["width_min_mm"].get<double>(), width_min);
+  EXPECT_EQ(shape["pieces_solidity_below_0.6"].get<std::size_t>(), spiky);
+  EXPECT_GE(shape["solidity_mean"].get<double>(), solidity_min);
+  EXPECT_LE(shape["outline_ratio_mean"].get<double>(), outline_max);
+  EXPECT_EQ(report["seam_removal"]["strategy"], "compact");
+  EXPECT_EQ(report["local_seams"]["split_method"], "straight");
+}
+
+// The shape options reach the stages: without a shape budget or floor and with the paper's
+// isoline splits, removal refuses nothing for its shape.
+TEST(Tool, ShapeOptionsReachTheStages) {
+  Temporary_directory dir;
+  const std::string out = dir.file("toy");
+  const Tool_run r = run_tool(test::data_path("elephant.off") + " -o " + out +
+                                  " --size 30cm --split isoline --darts 0 --shape-budget inf --min-solidity 0"
+                                  " --max-outline-ratio inf --strategy smallest -q",
+                              dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto report = nlohmann::json::parse(read_file(out + "/report.json"));
+  EXPECT_EQ(report["local_seams"]["split_method"], "isoline");
+  EXPECT_EQ(report["local_seams"]["darts"], 0);
+  EXPECT_EQ(report["local_seams"]["straight_splits"], 0);
+  EXPECT_EQ(report["seam_removal"]["strategy"], "smallest");
+  EXPECT_EQ(report["seam_removal"]["refused_for_shape"], 0);
+  EXPECT_TRUE(report["final_flattening"]["checks"]["passed"].get<bool>());
 }
 
 TEST(Tool, RejectsLengthsWithoutAUnitItKnows) {

@@ -66,7 +66,8 @@ struct Command_line {
   std::string tester = "arap";
   std::string measure = "absolute";
   plushseg::Seam_removal_pipeline_options removal;
-  std::string strategy = "smallest";
+  std::string strategy = "compact";
+  std::string split = "straight";
   std::string size;  // empty: file units are millimetres
   std::string allowance = "6mm";
   std::string notch_spacing = "5cm";
@@ -75,17 +76,21 @@ struct Command_line {
 };
 
 // CLI11's NonNegativeNumber prints the largest double in its message; say it plainly.
-const CLI::Validator non_negative(
-    [](std::string& text) {
-      try {
-        std::size_t used = 0;
-        const double x = std::stod(text, &used);
-        if (used == text.size() && x >= 0 && std::isfinite(x)) return std::string();
-      } catch (const std::exception&) {
-      }
-      return "'" + text + "' is not a non-negative number";
-    },
-    "NONNEGATIVE");
+CLI::Validator non_negative_number(bool infinity_allowed) {
+  return CLI::Validator(
+      [infinity_allowed](std::string& text) {
+        try {
+          std::size_t used = 0;
+          const double x = std::stod(text, &used);
+          if (used == text.size() && x >= 0 && (std::isfinite(x) || infinity_allowed)) return std::string();
+        } catch (const std::exception&) {
+        }
+        return "'" + text + "' is not a non-negative number" + (infinity_allowed ? " (or inf)" : "");
+      },
+      infinity_allowed ? "NONNEGATIVE|inf" : "NONNEGATIVE");
+}
+const CLI::Validator non_negative = non_negative_number(false);
+const CLI::Validator non_negative_or_infinity = non_negative_number(true);
 
 void add_options(CLI::App& app, Command_line& cl) {
   app.add_option("input", cl.input, "Mesh file: .off, .obj, .ply or .stl")->required();
@@ -113,10 +118,35 @@ void add_options(CLI::App& app, Command_line& cl) {
                  "Local seams are smoothed onto the cheapest path within this many face rings of "
                  "the snapped isoline (0: not smoothed)")
       ->capture_default_str();
+  app.add_option("--split", cl.split,
+                 "How local seams cut a failing patch: straight (straight lines across its "
+                 "layout, peeling the largest piece that passes) or isoline (the paper's)")
+      ->check(CLI::IsMember({"straight", "isoline"}))
+      ->capture_default_str();
+  app.add_option("--darts", cl.developable.local.max_darts,
+                 "Darts tried on a failing patch before it is cut (0: none)")
+      ->capture_default_str();
+  app.add_option("--shape-budget", cl.removal.removal.shape_budget,
+                 "Seam removal refuses a merge that adds more than this share of the surface's "
+                 "area to the pieces' shape defect (area x (1 - solidity / outline ratio)); "
+                 "inf: no budget")
+      ->check(non_negative_or_infinity)
+      ->capture_default_str();
+  app.add_option("--min-solidity", cl.removal.shape.min_solidity,
+                 "Seam removal makes no piece less solid than this (2D area over its convex "
+                 "hull's); 0: no floor")
+      ->check(non_negative)
+      ->capture_default_str();
+  app.add_option("--max-outline-ratio", cl.removal.shape.max_outline_ratio,
+                 "Seam removal makes no piece whose outline is longer than this times its convex "
+                 "hull's perimeter; inf: no limit")
+      ->check(non_negative_or_infinity)
+      ->capture_default_str();
   app.add_option("--strategy", cl.strategy,
-                 "Seam removal: greedy (the paper's, least important segment first) or smallest "
-                 "(the smallest piece merges first: fewer pieces)")
-      ->check(CLI::IsMember({"greedy", "smallest"}))
+                 "Seam removal: compact (the merges that keep shapes best first), smallest (the "
+                 "smallest piece merges first) or greedy (the paper's, least important segment "
+                 "first)")
+      ->check(CLI::IsMember({"compact", "greedy", "smallest"}))
       ->capture_default_str();
   app.add_option("--measure", cl.measure,
                  "Area change measure: absolute max|A'-A|/A, or expansion max(A'-A)/A (eq. 9)")
@@ -210,6 +240,18 @@ double input_extent(const plushseg::Prepared_mesh& prepared) {
   return std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
 }
 
+// The largest side of the working mesh's bounding box (its own axes, normalised units): the
+// same however the input is turned or scaled.
+double working_extent(const plushseg::Prepared_mesh& prepared) {
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  for (plushseg::Vertex_index v : prepared.mesh.vertices())
+    for (int i = 0; i < 3; ++i) {
+      lo[i] = std::min(lo[i], prepared.mesh.point(v)[i]);
+      hi[i] = std::max(hi[i], prepared.mesh.point(v)[i]);
+    }
+  return std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]}) / prepared.normalization.scale;
+}
+
 plushseg::Vector_3 up_axis(const std::string& name) {
   const double sign = name[0] == '-' ? -1 : 1;
   const char axis = name.back();
@@ -281,6 +323,28 @@ int run(Command_line& cl) {
   const double load_seconds = std::chrono::duration<double>(clock::now() - start).count();
   check_memory(cl, prepared.mesh.number_of_faces());
 
+  // The sheet's scale, known before the pieces are: no piece may be narrower than twice the
+  // seam allowance at the size it will be sewn.
+  plushseg::io::Sheet_options sheet_options;
+  std::string sheet_note;
+  if (!cl.size.empty()) {
+    sheet_options.millimetres_per_input_unit = *plushseg::tool::parse_length_mm(cl.size) / input_extent(prepared);
+  } else if (const double mm = input_extent(prepared); mm < 10 || mm > 5000) {
+    // File units taken as millimetres would make a toy nobody can sew (or print).
+    sheet_options.millimetres_per_input_unit = 300 / mm;
+    std::ostringstream note;
+    note << "in file units as millimetres the toy would be " << mm << " mm; drawn 300 mm instead (use --size)";
+    sheet_note = note.str();
+  }
+  sheet_options.allowance = *plushseg::tool::parse_length_mm(cl.allowance);
+  sheet_options.notch_spacing = *plushseg::tool::parse_length_mm(cl.notch_spacing);
+  const double millimetres_per_working_unit =
+      sheet_options.millimetres_per_input_unit / prepared.normalization.scale;
+  // The pieces must not depend on how the file is turned: the threshold comes from the extent
+  // along the toy's own axes (the working frame), the sheet's scale from the file's axes.
+  cl.removal.removal.min_piece_width =
+      2 * sheet_options.allowance * working_extent(prepared) / (input_extent(prepared) * millimetres_per_working_unit);
+
   // Large inputs are segmented on a simplified copy and their pieces carried back.
   std::optional<plushseg::Prepared_mesh> simplified;
   double simplify_seconds = 0;
@@ -326,10 +390,13 @@ int run(Command_line& cl) {
     cl.developable.local.test.measure = cl.measure == "expansion" ? plushseg::Area_measure::expansion
                                                                   : plushseg::Area_measure::absolute;
     cl.developable.local.threads = cl.structural.threads;
+    cl.developable.local.split =
+        cl.split == "isoline" ? plushseg::Split_method::isoline : plushseg::Split_method::straight;
     developable = plushseg::generate_developable_patches(segmented, seams, cl.developable, progress);
     if (removal) {
-      cl.removal.strategy = cl.strategy == "greedy" ? plushseg::Strategy_kind::greedy
-                                                    : plushseg::Strategy_kind::smallest;
+      cl.removal.strategy = cl.strategy == "greedy"     ? plushseg::Strategy_kind::greedy
+                            : cl.strategy == "smallest" ? plushseg::Strategy_kind::smallest
+                                                        : plushseg::Strategy_kind::compact;
       cl.removal.removal.threads = cl.structural.threads;
       report_pieces_before_removal = developable.patches.size();
       // Takes the pieces; the counts stay in `developable` for the report.
@@ -389,6 +456,7 @@ int run(Command_line& cl) {
     plushseg::Final_flattening_options final_options;
     if (!removal) final_options.small_piece_faces = 0;  // local seams' pieces as they are, sewable
     final_options.threads = cl.structural.threads;
+    if (removal) final_options.min_piece_width = cl.removal.removal.min_piece_width;
     finalized = plushseg::finalize_flattening(prepared, seams, pieces, cl.developable, final_options);
     patches = pieces.size();
   }
@@ -407,19 +475,6 @@ int run(Command_line& cl) {
   plushseg::Pattern_check check;
   std::size_t pdf_pages = 0;
   const plushseg::io::Page_format page = plushseg::io::page_format(cl.page);
-  plushseg::io::Sheet_options sheet_options;
-  std::string sheet_note;
-  if (!cl.size.empty()) {
-    sheet_options.millimetres_per_input_unit = *plushseg::tool::parse_length_mm(cl.size) / input_extent(prepared);
-  } else if (const double mm = input_extent(prepared); mm < 10 || mm > 5000) {
-    // File units taken as millimetres would make a toy nobody can sew (or print).
-    sheet_options.millimetres_per_input_unit = 300 / mm;
-    std::ostringstream note;
-    note << "in file units as millimetres the toy would be " << mm << " mm; drawn 300 mm instead (use --size)";
-    sheet_note = note.str();
-  }
-  sheet_options.allowance = *plushseg::tool::parse_length_mm(cl.allowance);
-  sheet_options.notch_spacing = *plushseg::tool::parse_length_mm(cl.notch_spacing);
   sheet_options.page_width = page.printable_width();
   sheet_options.up = up_axis(cl.up);
   if (local) {
@@ -482,14 +537,15 @@ int run(Command_line& cl) {
   report["patches"] = patches;
   if (local) {
     const auto measures = plushseg::io::measure_pieces(prepared, pieces, 1.0 / prepared.normalization.scale);
-    report["local_seams"] = plushseg::tool::local_seams_json(developable, cl.developable);
+    report["local_seams"] = plushseg::tool::local_seams_json(developable, cl.developable, seams.sliver_seam_edges);
     if (removal) {
       report["seam_removal"] = plushseg::tool::seam_removal_json(removed, report_pieces_before_removal,
                                                                  removed_pieces);
       report["seam_straightening"] = plushseg::tool::seam_straightening_json(straightened);
     }
     report["final_flattening"] = plushseg::tool::final_flattening_json(finalized, check);
-    report["pieces"] = plushseg::tool::pieces_json(pieces, measures, cl.developable);
+    const plushseg::tool::Piece_units units{millimetres_per_working_unit, sheet_options.allowance};
+    report["pieces"] = plushseg::tool::pieces_json(pieces, measures, check, cl.developable, units);
     report["sheet"] = plushseg::tool::sheet_json(sheet, sheet_options, page, pdf_pages);
     if (!sheet_note.empty()) report["sheet"]["note"] = sheet_note;
   }

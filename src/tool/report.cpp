@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "report.h"
 
+#include <cmath>
+
 namespace plushseg::tool {
 
 Json preparation_json(const Preparation_report& r) {
@@ -95,13 +97,17 @@ Json timings_json(const std::vector<Stage_timing>& timings) {
   return j;
 }
 
-Json local_seams_json(const Local_seam_result& r, const Developable_patch_options& o) {
+Json local_seams_json(const Local_seam_result& r, const Developable_patch_options& o, std::size_t sliver_seam_edges) {
   Json j;
   j["tester"] = tester_name(o.tester);
   j["measure"] = o.local.test.measure == Area_measure::absolute ? "absolute" : "expansion";
   j["threshold"] = o.local.test.threshold;
   j["tests"] = r.tests;
   j["rejected_by_bound"] = r.rejected_by_bound;
+  j["split_method"] = o.local.split == Split_method::straight ? "straight" : "isoline";
+  j["merged_sliver_seam_edges"] = sliver_seam_edges;
+  j["darts"] = r.darts;
+  j["straight_splits"] = r.straight_splits;
   j["isoline_splits"] = r.isoline_splits;
   j["chord_splits"] = r.chord_splits;
   j["halving_splits"] = r.halving_splits;
@@ -124,31 +130,61 @@ Json seam_removal_json(const Seam_removal_result& r, std::size_t pieces_before,
   j["tests"] = r.tests;
   j["rejected_by_bound"] = r.rejected_early;
   j["rejected_containing_failure"] = r.rejected_containing_failure;
+  j["refused_for_shape"] = r.refused_for_shape;
+  j["shape_budget"] = r.shape_budget;
+  j["min_solidity"] = r.min_solidity;
+  j["max_outline_ratio"] = r.max_outline_ratio;
   return j;
 }
 
-Json pieces_json(const std::vector<Flattened_patch>& pieces,
-                 const std::vector<io::Piece_measure>& measures, const Developable_patch_options& o) {
+Json pieces_json(const std::vector<Flattened_patch>& pieces, const std::vector<io::Piece_measure>& measures,
+                 const Pattern_check& check, const Developable_patch_options& o, const Piece_units& units) {
   const bool absolute = o.local.test.measure == Area_measure::absolute;
   Json j;
-  double worst = 0;
-  std::size_t flipped = 0;
+  double worst = 0, total_area = 0;
+  std::size_t flipped = 0, small = 0, narrow = 0, necked = 0;
+  for (const io::Piece_measure& m : measures) total_area += m.area;
+  const double narrow_width = 2 * units.allowance_mm;  // narrower: the allowances meet
   Json list = Json::array();
   for (std::size_t k = 0; k < pieces.size(); ++k) {
     const io::Piece_measure& m = measures[k];
+    const Piece_shape& shape = check.shapes[k];
     const double delta = absolute ? m.max_abs_change : m.max_expansion;
+    const double narrowest = shape.narrowest * units.millimetres_per_working_unit;
+    const double width = shape.width * units.millimetres_per_working_unit;
     worst = std::max(worst, delta);
     flipped += m.flipped_faces;
-    list.push_back({{"piece", k},
-                    {"faces", pieces[k].faces.size()},
-                    {"area", m.area},
-                    {"delta", delta},
-                    {"flipped_faces", m.flipped_faces},
-                    {"tester", pieces[k].tester}});
+    small += pieces[k].faces.size() < 10 || m.area < 0.005 * total_area;
+    narrow += width < narrow_width;
+    necked += narrowest < narrow_width;
+    Json& piece = list.emplace_back(Json{{"piece", k},
+                                         {"faces", pieces[k].faces.size()},
+                                         {"area", m.area},
+                                         {"delta", delta},
+                                         {"flipped_faces", m.flipped_faces},
+                                         {"tester", pieces[k].tester},
+                                         {"solidity", shape.solidity},
+                                         {"outline_ratio", shape.outline_ratio}});
+    piece["width_mm"] = width;
+    // null: no two parts of the outline face each other across the piece
+    piece["narrowest_neck_mm"] = std::isfinite(narrowest) ? Json(narrowest) : Json();
   }
   j["count"] = pieces.size();
   j["worst_delta"] = worst;
   j["flipped_faces"] = flipped;
+  const Piece_shape_summary& s = check.shape;
+  const double narrowest = s.narrowest * units.millimetres_per_working_unit;
+  j["shape"] = {{"solidity_mean", s.solidity_mean},
+                {"solidity_min", s.solidity_min},
+                {"outline_ratio_mean", s.outline_ratio_mean},
+                {"outline_ratio_max", s.outline_ratio_max},
+                {"pieces_solidity_below_0.6", s.spiky_pieces},
+                {"area_share_solidity_below_0.6", s.spiky_area_share},
+                {"small_pieces", small},
+                {"width_min_mm", s.width_min * units.millimetres_per_working_unit},
+                {"pieces_narrower_than_two_allowances", narrow},
+                {"narrowest_neck_mm", std::isfinite(narrowest) ? Json(narrowest) : Json()},
+                {"pieces_with_a_neck_under_two_allowances", necked}};
   j["list"] = list;
   return j;
 }
@@ -161,6 +197,9 @@ Json seam_straightening_json(const Seam_straightening_result& r) {
   j["tests"] = r.tests;
   j["weight_before"] = r.cost_before;
   j["weight_after"] = r.cost_after;
+  // Roughness: length over smoothed length (the evaluator's seam jaggedness), moved segments.
+  j["roughness_before"] = r.smoothed_length_before > 0 ? r.length_before / r.smoothed_length_before : 1.0;
+  j["roughness_after"] = r.smoothed_length_after > 0 ? r.length_after / r.smoothed_length_after : 1.0;
   return j;
 }
 

@@ -22,15 +22,24 @@ Json structural_parameters_json(const Structural_seam_options& options);
 Json structural_seams_json(const Structural_seams& seams, const Surface_mesh& mesh,
                            const Normalization& normalization);
 Json timings_json(const std::vector<Stage_timing>& timings);
-/// The developability stage: options and counts.
-Json local_seams_json(const Local_seam_result& result, const Developable_patch_options& options);
+/// The developability stage: options and counts (with the seam edges of S removed with the
+/// slivers they bounded).
+Json local_seams_json(const Local_seam_result& result, const Developable_patch_options& options,
+                      std::size_t sliver_seam_edges);
 /// The seam removal stage: strategy, segment counts before and after, tests.
 Json seam_removal_json(const Seam_removal_result& result, std::size_t pieces_before,
                        std::size_t pieces_after);
+/// Lengths on the sheet: working units to millimetres, and the seam allowance.
+struct Piece_units {
+  double millimetres_per_working_unit = 1;
+  double allowance_mm = 6;
+};
 /// Per piece its faces, 3D area, δ and flipped faces as the written patterns measure
-/// (`measures`), and the tester that passed it; with the worst δ and total flips.
-Json pieces_json(const std::vector<Flattened_patch>& pieces,
-                 const std::vector<io::Piece_measure>& measures, const Developable_patch_options& options);
+/// (`measures`), the tester that passed it, and its shape (`check.shapes`: solidity, outline
+/// ratio, narrowest neck or strip in mm); with the worst δ, total flips and the shape totals
+/// (area-weighted means, spiky, small and narrow pieces).
+Json pieces_json(const std::vector<Flattened_patch>& pieces, const std::vector<io::Piece_measure>& measures,
+                 const Pattern_check& check, const Developable_patch_options& options, const Piece_units& units);
 
 /// Seam straightening: segments moved, and their summed W before and after.
 Json seam_straightening_json(const Seam_straightening_result& result);
