@@ -272,8 +272,9 @@ TEST(SeamRemoval, NarrowPiecesAreAbsorbed) {
     const auto weights = grid.mesh.add_property_map<Edge_index, double>("e:weight", 1.0).first;
     Seam_removal_options options;
     options.min_piece_width = min_width;
+    const Arap_tester tester;  // the state holds it by reference
     Removal_state<Arap_tester> state(grid.mesh, grid.seams, grid.seam_vertices, hard, weights, grid.pieces,
-                                     Arap_tester{}, options);
+                                     tester, options);
     EXPECT_NEAR(state.width(0), 0.5, 1e-9);
     Seam_removal_result result;
     internal::absorb_small_pieces(state, Mean_unnaturalness{}, options, result);

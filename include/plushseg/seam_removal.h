@@ -162,6 +162,8 @@ struct Removal_evaluation {
 /// Every piece's shape (ShapePolicy, a model of PieceShapePolicy) is measured on its layout;
 /// evaluate() refuses a developable merge whose shape defect change (defect_change()) exceeds
 /// Seam_removal_options::shape_budget.
+///
+/// \pre `tester` outlives the state (it is held by reference).
 template <class Tester, class ShapePolicy = Compact_shape>
 class Removal_state {
   PLUSHSEG_REQUIRE_PIECE_SHAPE_POLICY(ShapePolicy);
