@@ -6,7 +6,8 @@ add_library(plushseg_instances STATIC
   instances/mesh_preparation.cpp
   instances/skeleton.cpp
   instances/sdf_seams.cpp
-  instances/simplification.cpp)
+  instances/simplification.cpp
+  instances/pipeline.cpp)
 target_link_libraries(plushseg_instances PUBLIC plushseg::plushseg)
 target_compile_definitions(plushseg_instances PUBLIC PLUSHSEG_SEPARATE_COMPILATION)
 if(PLUSHSEG_BUILD_FUZZERS)
