@@ -31,13 +31,15 @@ void as_in_the_paper(Developable_patch_options& patches, Seam_removal_pipeline_o
 }
 
 Pipeline_run run_pipeline(Prepared_mesh prepared, Strategy_kind strategy = Strategy_kind::compact,
-                          std::size_t threads = 0, Structural_seam_options structural = {}, bool paper = false) {
+                          std::size_t threads = 0, Structural_seam_options structural = {}, bool paper = false,
+                          Peel_direction peel = Peel_direction::across) {
   Pipeline_run r;
   r.prepared = std::move(prepared);
   structural.threads = threads;
   Structural_seams s = generate_structural_seams(r.prepared, structural);
   Developable_patch_options patch_options;
   patch_options.local.threads = threads;
+  patch_options.local.peel = peel;
   Seam_removal_pipeline_options options;
   if (paper) as_in_the_paper(patch_options, options);
   Local_seam_result local = generate_developable_patches(r.prepared, s, patch_options);
@@ -112,7 +114,17 @@ TEST(SeamRemoval, ACapsuleAndARoundedCubeEndWithAFewPieces) {
     const Pipeline_run compact = run_pipeline(prepare_mesh(test::soup_of(mesh)));
     expect_valid_pieces(compact);
     EXPECT_LE(compact.local_pieces, greedy.local_pieces);
-    EXPECT_LE(compact.removal.pieces.size(), shape == 0 ? 8u : 12u);
+    // Cuts across the layout's major axis take the capsule's caps apart (13 to 17 pieces seen).
+    EXPECT_LE(compact.removal.pieces.size(), shape == 0 ? 18u : 12u);
+    // Cut along it, the capsule's band is cut into gores: eight alike, as a pattern maker
+    // would cut a sausage.
+    const Pipeline_run gores = run_pipeline(prepare_mesh(test::soup_of(mesh)), Strategy_kind::compact, 0, {}, false,
+                                            Peel_direction::along);
+    expect_valid_pieces(gores);
+    EXPECT_LE(gores.removal.pieces.size(), shape == 0 ? 8u : 12u);
+    if (shape == 0)
+      for (const Flattened_patch& p : gores.removal.pieces)
+        EXPECT_NEAR(p.area, gores.removal.pieces.front().area, 0.02 * p.area);
   }
 }
 

@@ -132,6 +132,7 @@ TEST(Tool, ExitCodesAndOneLineErrors) {
       {tri + " --shape-budget -1", 2, "shape-budget"},
       {tri + " --max-outline-ratio -0.5", 2, "max-outline-ratio"},
       {tri + " --split zigzag", 2, "split"},
+      {tri + " --peel sideways", 2, "peel"},
       {tri + " --strategy sideways", 2, "strategy"},
       {dir.file("missing.off"), 3, "no such file"},
       {dir.write("empty.off", ""), 3, "the file is empty"},

@@ -5,14 +5,13 @@
 // boundary to each relieves it, as pattern makers do), and otherwise cut in two. The paper cuts
 // along an isoline of the area change; such cuts follow the noise of the distortion and leave
 // ring-shaped and ragged parts. By default a failing patch is cut instead by a straight line
-// across its flattened layout, parallel to the layout's major axis (a strip loses distortion
-// with the square of its width, and barely with its length), re-traced along the line; where
-// one side passes, the line moves across to let it grow as large as the test allows (peeling
-// the largest piece that passes), and the rest is cut again in turn. A straight cut of a convex
-// piece leaves two convex pieces, so the pieces stay compact and smooth-edged. Where no such
-// cut works, the isoline, then a chord through the most distorted face (a path from boundary
-// to boundary, which always cuts a disc into two discs), then two connected halves grown from
-// two far faces are used. Each split makes both parts smaller, and a single triangle flattens
+// across its flattened layout, perpendicular to the layout's major axis
+// (Local_seam_options::peel), re-traced along the line. Where one side passes, the line moves
+// across to let it grow as large as the test allows (peeling the largest piece that passes),
+// and the rest is cut again in turn. A straight cut of a convex piece leaves two convex pieces,
+// so the pieces stay compact and smooth-edged. Where no such cut works, the isoline, then a
+// chord through the most distorted face (a path from boundary to boundary, which always cuts a
+// disc into two discs), then two connected halves grown from two far faces are used. Each split makes both parts smaller, and a single triangle flattens
 // exactly, so the loop ends.
 #pragma once
 
@@ -49,9 +48,21 @@ enum class Split_method {
   isoline    ///< the paper's: an isoline of the area change
 };
 
+/// Which way straight cuts run across a failing patch's layout (Split_method::straight).
+enum class Peel_direction {
+  across,  ///< across its major axis: shorter pieces, where cuts along it leave long strips
+  along    ///< along it: gores, as on a surface of revolution
+};
+
 struct Local_seam_options {
   Developability_options test;
   Split_method split = Split_method::straight;
+  /// Neither is best everywhere. Across leaves shorter, compact pieces where cuts along the
+  /// axis leave strips the patch's length that no removal joins again (whole pipeline, mean
+  /// solidity / pieces, across then along: triceratops 0.74 / 83, 0.54 / 76; dino 0.72 / 97,
+  /// 0.53 / 81; scorpion 0.68 / 116, 0.40 / 89; bear 0.78 / 68, 0.75 / 58; torus 0.87 / 21,
+  /// 0.64 / 12). Along cuts a capsule into 8 identical gores, across into 18 pieces.
+  Peel_direction peel = Peel_direction::across;
   /// Darts tried on a failing patch before it is cut in two, one after the other (0: none).
   /// Each is a shortest path from the interior vertex with the largest angle defect among the
   /// most distorted faces to the nearest boundary point. Measured (straight cuts, the whole
@@ -540,10 +551,10 @@ Tested_split dart_patch(const Surface_mesh& mesh, SeamMap seams, const std::vect
   return out;
 }
 
-// Peels a failing patch (`view`, laid out as `layout`) with straight cuts parallel to the
-// layout's major axis: both halves are tested; where one passes, the cut moves across to let
-// it grow (up to max_peel_share) while it still passes, so that it leaves as large a piece as
-// the test allows. Where both pass, both are kept; where neither does, the halving cut is
+// Peels a failing patch (`view`, laid out as `layout`) with parallel straight cuts, across
+// the layout's major axis or along it (Local_seam_options::peel): both halves are tested;
+// where one passes, the cut moves across to let it grow (up to max_peel_share) while it still
+// passes, so that it leaves as large a piece as the test allows. Where both pass, both are kept; where neither does, the halving cut is
 // returned with no passed part. No cut when no straight cut gives two discs.
 template <class SeamMap, class Tester>
 Tested_split peel_patch(const Surface_mesh& mesh, SeamMap seams, const Patch_view& view,
@@ -553,8 +564,8 @@ Tested_split peel_patch(const Surface_mesh& mesh, SeamMap seams, const Patch_vie
   const std::size_t nf = view.number_of_faces();
   if (nf < 2 || layout.size() != view.number_of_wedges()) return out;
   const Layout_frame frame(view, layout);
-  const double across = frame.major_axis + M_PI / 2;  // the normal: lines along the major axis
-  const Eigen::Vector2d normal(std::cos(across), std::sin(across));
+  const double normal_angle = frame.major_axis + (options.peel == Peel_direction::along ? M_PI / 2 : 0.0);
+  const Eigen::Vector2d normal(std::cos(normal_angle), std::sin(normal_angle));
   const std::size_t min_part = std::max<std::size_t>(1, static_cast<std::size_t>(options.min_part_fraction * nf));
   const bool retrace = options.smoothing_rings > 0;
   // The parent's layout, as a warm start for its parts.

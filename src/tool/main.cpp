@@ -68,6 +68,7 @@ struct Command_line {
   plushseg::Seam_removal_pipeline_options removal;
   std::string strategy = "compact";
   std::string split = "straight";
+  std::string peel = "across";
   std::string size;  // empty: file units are millimetres
   std::string allowance = "6mm";
   std::string notch_spacing = "5cm";
@@ -122,6 +123,11 @@ void add_options(CLI::App& app, Command_line& cl) {
                  "How local seams cut a failing patch: straight (straight lines across its "
                  "layout, peeling the largest piece that passes) or isoline (the paper's)")
       ->check(CLI::IsMember({"straight", "isoline"}))
+      ->capture_default_str();
+  app.add_option("--peel", cl.peel,
+                 "Which way straight cuts run across a failing patch's layout: across its major "
+                 "axis (shorter pieces) or along it (gores, for bodies of revolution)")
+      ->check(CLI::IsMember({"across", "along"}))
       ->capture_default_str();
   app.add_option("--darts", cl.developable.local.max_darts,
                  "Darts tried on a failing patch before it is cut (0: none)")
@@ -392,6 +398,7 @@ int run(Command_line& cl) {
     cl.developable.local.threads = cl.structural.threads;
     cl.developable.local.split =
         cl.split == "isoline" ? plushseg::Split_method::isoline : plushseg::Split_method::straight;
+    cl.developable.local.peel = cl.peel == "along" ? plushseg::Peel_direction::along : plushseg::Peel_direction::across;
     developable = plushseg::generate_developable_patches(segmented, seams, cl.developable, progress);
     if (removal) {
       cl.removal.strategy = cl.strategy == "greedy"     ? plushseg::Strategy_kind::greedy

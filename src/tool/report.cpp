@@ -105,6 +105,7 @@ Json local_seams_json(const Local_seam_result& r, const Developable_patch_option
   j["tests"] = r.tests;
   j["rejected_by_bound"] = r.rejected_by_bound;
   j["split_method"] = o.local.split == Split_method::straight ? "straight" : "isoline";
+  j["peel"] = o.local.peel == Peel_direction::along ? "along" : "across";
   j["merged_sliver_seam_edges"] = sliver_seam_edges;
   j["darts"] = r.darts;
   j["straight_splits"] = r.straight_splits;
