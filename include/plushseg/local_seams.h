@@ -11,8 +11,8 @@
 // and the rest is cut again in turn. A straight cut of a convex piece leaves two convex pieces,
 // so the pieces stay compact and smooth-edged. Where no such cut works, the isoline, then a
 // chord through the most distorted face (a path from boundary to boundary, which always cuts a
-// disc into two discs), then two connected halves grown from two far faces are used. Each split makes both parts smaller, and a single triangle flattens
-// exactly, so the loop ends.
+// disc into two discs), then two connected halves grown from two far faces are used. Each
+// split makes both parts smaller, and a single triangle flattens exactly, so the loop ends.
 #pragma once
 
 #include <plushseg/developability.h>
@@ -554,8 +554,8 @@ Tested_split dart_patch(const Surface_mesh& mesh, SeamMap seams, const std::vect
 // Peels a failing patch (`view`, laid out as `layout`) with parallel straight cuts, across
 // the layout's major axis or along it (Local_seam_options::peel): both halves are tested;
 // where one passes, the cut moves across to let it grow (up to max_peel_share) while it still
-// passes, so that it leaves as large a piece as the test allows. Where both pass, both are kept; where neither does, the halving cut is
-// returned with no passed part. No cut when no straight cut gives two discs.
+// passes, so that it leaves as large a piece as the test allows. Where both pass, both are
+// kept; where neither does, the halving cut is returned with no passed part. No cut when no straight cut gives two discs.
 template <class SeamMap, class Tester>
 Tested_split peel_patch(const Surface_mesh& mesh, SeamMap seams, const Patch_view& view,
                         const std::vector<Eigen::Vector2d>& layout, const Tester& tester,
@@ -564,6 +564,7 @@ Tested_split peel_patch(const Surface_mesh& mesh, SeamMap seams, const Patch_vie
   const std::size_t nf = view.number_of_faces();
   if (nf < 2 || layout.size() != view.number_of_wedges()) return out;
   const Layout_frame frame(view, layout);
+  // The lines' normal: the major axis itself for lines across it.
   const double normal_angle = frame.major_axis + (options.peel == Peel_direction::along ? M_PI / 2 : 0.0);
   const Eigen::Vector2d normal(std::cos(normal_angle), std::sin(normal_angle));
   const std::size_t min_part = std::max<std::size_t>(1, static_cast<std::size_t>(options.min_part_fraction * nf));

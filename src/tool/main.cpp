@@ -398,7 +398,8 @@ int run(Command_line& cl) {
     cl.developable.local.threads = cl.structural.threads;
     cl.developable.local.split =
         cl.split == "isoline" ? plushseg::Split_method::isoline : plushseg::Split_method::straight;
-    cl.developable.local.peel = cl.peel == "along" ? plushseg::Peel_direction::along : plushseg::Peel_direction::across;
+    cl.developable.local.peel =
+        cl.peel == "along" ? plushseg::Peel_direction::along : plushseg::Peel_direction::across;
     developable = plushseg::generate_developable_patches(segmented, seams, cl.developable, progress);
     if (removal) {
       cl.removal.strategy = cl.strategy == "greedy"     ? plushseg::Strategy_kind::greedy
