@@ -91,6 +91,14 @@ inline std::pair<double, double> convex_hull_area_perimeter(std::vector<Eigen::V
   return {std::abs(area) / 2, perimeter};
 }
 
+// The hull measures of `shape` from the layout points of its piece (reordered): hull area and
+// perimeter, and from them and the piece's own area and outline, solidity and outline ratio.
+inline void measure_hull(Piece_shape& shape, std::vector<Eigen::Vector2d>& points) {
+  std::tie(shape.hull_area, shape.hull_perimeter) = convex_hull_area_perimeter(points);
+  if (shape.hull_area > 0) shape.solidity = std::min(1.0, shape.area / shape.hull_area);
+  if (shape.hull_perimeter > 0) shape.outline_ratio = shape.outline / shape.hull_perimeter;
+}
+
 inline double point_segment_distance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   const Eigen::Vector2d d = b - a;
   const double length2 = d.squaredNorm();
@@ -285,9 +293,7 @@ inline Piece_shape measure_piece_shape(const Patch_view& view, const std::vector
   for (const auto& loop : view.boundary_loops())
     for (Halfedge_index h : loop) shape.outline += (uv[view.wedge_at_target(h)] - uv[view.wedge_at_source(h)]).norm();
   std::vector<Eigen::Vector2d> points(uv);
-  std::tie(shape.hull_area, shape.hull_perimeter) = internal::convex_hull_area_perimeter(points);
-  if (shape.hull_area > 0) shape.solidity = std::min(1.0, shape.area / shape.hull_area);
-  if (shape.hull_perimeter > 0) shape.outline_ratio = shape.outline / shape.hull_perimeter;
+  internal::measure_hull(shape, points);
   if (width) shape.width = piece_width(view, uv);
   if (narrowest_below > 0 && view.boundary_loops().size() == 1) {
     std::vector<Eigen::Vector2d> outline;

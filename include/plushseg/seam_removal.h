@@ -493,9 +493,7 @@ class Removal_state {
     Piece_shape shape;
     shape.area = shape_[a].area + shape_[b].area;
     shape.outline = std::max(0.0, shape_[a].outline + shape_[b].outline - 2 * seam_length);
-    std::tie(shape.hull_area, shape.hull_perimeter) = internal::convex_hull_area_perimeter(points);
-    if (shape.hull_area > 0) shape.solidity = std::min(1.0, shape.area / shape.hull_area);
-    if (shape.hull_perimeter > 0) shape.outline_ratio = shape.outline / shape.hull_perimeter;
+    internal::measure_hull(shape, points);
     return shape;
   }
   bool alive(int p) const { return alive_[p] != 0; }

@@ -237,9 +237,7 @@ inline Piece_shape part_shape(const Patch_view& view, const std::vector<Eigen::V
       if (outline) shape.outline += (uv[w[k]] - uv[view.wedge_at_source(static_cast<int>(f), k)]).norm();
     }
   }
-  std::tie(shape.hull_area, shape.hull_perimeter) = convex_hull_area_perimeter(points);
-  if (shape.hull_area > 0) shape.solidity = std::min(1.0, shape.area / shape.hull_area);
-  if (shape.hull_perimeter > 0) shape.outline_ratio = shape.outline / shape.hull_perimeter;
+  measure_hull(shape, points);
   return shape;
 }
 
