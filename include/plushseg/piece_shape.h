@@ -23,10 +23,12 @@
 #include <plushseg/errors.h>
 #include <plushseg/patch_view.h>
 
+#include <CGAL/convex_hull_2.h>
 #include <Eigen/Core>
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <numeric>
@@ -58,42 +60,30 @@ inline double cross_2(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const 
   return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
 }
 
-// Area and perimeter of the convex hull of `points` (Andrew's monotone chain; `points` is
-// reordered).
-inline std::pair<double, double> convex_hull_area_perimeter(std::vector<Eigen::Vector2d>& points) {
-  std::sort(points.begin(), points.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
-  points.erase(std::unique(points.begin(), points.end()), points.end());
-  const std::size_t n = points.size();
-  if (n < 3) {
-    const double length = n == 2 ? (points[1] - points[0]).norm() : 0.0;
+// Area and perimeter of the convex hull of `points` (CGAL::convex_hull_2, exact predicates).
+inline std::pair<double, double> convex_hull_area_perimeter(const std::vector<Eigen::Vector2d>& points) {
+  std::vector<Point_2> in;
+  in.reserve(points.size());
+  for (const Eigen::Vector2d& p : points) in.emplace_back(p.x(), p.y());
+  std::vector<Point_2> hull;
+  CGAL::convex_hull_2(in.begin(), in.end(), std::back_inserter(hull));
+  if (hull.size() < 3) {  // a point or a segment: no area, its two sides
+    const double length = hull.size() == 2 ? std::sqrt(CGAL::squared_distance(hull[0], hull[1])) : 0.0;
     return {0.0, 2 * length};
   }
-  std::vector<Eigen::Vector2d> hull(2 * n);
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    while (k >= 2 && cross_2(hull[k - 2], hull[k - 1], points[i]) <= 0) --k;
-    hull[k++] = points[i];
-  }
-  for (std::size_t i = n - 1, lower = k + 1; i-- > 0;) {
-    while (k >= lower && cross_2(hull[k - 2], hull[k - 1], points[i]) <= 0) --k;
-    hull[k++] = points[i];
-  }
-  hull.resize(k - 1);
   double area = 0, perimeter = 0;
   for (std::size_t i = 0; i < hull.size(); ++i) {
-    const Eigen::Vector2d& a = hull[i];
-    const Eigen::Vector2d& b = hull[(i + 1) % hull.size()];
+    const Point_2& a = hull[i];
+    const Point_2& b = hull[(i + 1) % hull.size()];
     area += a.x() * b.y() - b.x() * a.y();
-    perimeter += (b - a).norm();
+    perimeter += std::sqrt(CGAL::squared_distance(a, b));
   }
   return {std::abs(area) / 2, perimeter};
 }
 
-// The hull measures of `shape` from the layout points of its piece (reordered): hull area and
+// The hull measures of `shape` from the layout points of its piece: hull area and
 // perimeter, and from them and the piece's own area and outline, solidity and outline ratio.
-inline void measure_hull(Piece_shape& shape, std::vector<Eigen::Vector2d>& points) {
+inline void measure_hull(Piece_shape& shape, const std::vector<Eigen::Vector2d>& points) {
   std::tie(shape.hull_area, shape.hull_perimeter) = convex_hull_area_perimeter(points);
   if (shape.hull_area > 0) shape.solidity = std::min(1.0, shape.area / shape.hull_area);
   if (shape.hull_perimeter > 0) shape.outline_ratio = shape.outline / shape.hull_perimeter;
