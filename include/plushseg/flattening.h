@@ -133,6 +133,30 @@ inline Eigen::Matrix2d closest_rotation(const Eigen::Matrix2d& s) {
   return r;
 }
 
+// The rotation and translation that best move points onto others (least squares over the
+// pairs, no scale): x -> rotation (x - from_center) + onto_center. The identity for no pairs.
+struct Rigid_motion_2 {
+  Eigen::Matrix2d rotation = Eigen::Matrix2d::Identity();
+  Eigen::Vector2d from_center = Eigen::Vector2d::Zero(), onto_center = Eigen::Vector2d::Zero();
+  Eigen::Vector2d operator()(const Eigen::Vector2d& x) const { return rotation * (x - from_center) + onto_center; }
+};
+
+// `pairs`: (a point, where it should go).
+inline Rigid_motion_2 fit_rigid_motion(const std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>>& pairs) {
+  Rigid_motion_2 m;
+  if (pairs.empty()) return m;
+  for (const auto& [x, y] : pairs) {
+    m.from_center += x;
+    m.onto_center += y;
+  }
+  m.from_center /= static_cast<double>(pairs.size());
+  m.onto_center /= static_cast<double>(pairs.size());
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  for (const auto& [x, y] : pairs) cov += (y - m.onto_center) * (x - m.from_center).transpose();
+  m.rotation = closest_rotation(cov);
+  return m;
+}
+
 // One ARAP local step: the best rotation of every face, then the right-hand side.
 inline void arap_right_hand_side(const Patch_view& patch, const Patch_geometry& g,
                                  const std::vector<Eigen::Vector2d>& uv, Eigen::VectorXd& bu,

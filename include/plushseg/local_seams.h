@@ -435,22 +435,10 @@ inline std::vector<Eigen::Vector2d> joined_layout(const Patch_view& view, const 
     }
   }
   if (b) {
-    Eigen::Vector2d cb = Eigen::Vector2d::Zero(), ca = Eigen::Vector2d::Zero();
-    for (const auto& [x, y] : pairs) {
-      cb += x;
-      ca += y;
-    }
-    Eigen::Matrix2d r = Eigen::Matrix2d::Identity();
-    if (!pairs.empty()) {
-      cb /= static_cast<double>(pairs.size());
-      ca /= static_cast<double>(pairs.size());
-      Eigen::Matrix2d s = Eigen::Matrix2d::Zero();
-      for (const auto& [x, y] : pairs) s += (y - ca) * (x - cb).transpose();
-      r = closest_rotation(s);
-    }
+    const Rigid_motion_2 onto_a = fit_rigid_motion(pairs);
     for (const auto& [w, x] : from_b)
       if (set[w] != 1) {
-        uv[w] = r * (x - cb) + ca;
+        uv[w] = onto_a(x);
         set[w] = 2;
       }
   }

@@ -475,21 +475,12 @@ class Removal_state {
     };
     const auto [ua, sa] = on_seam(pa);
     const auto [ub, sb] = on_seam(pb);
-    Eigen::Vector2d ca = Eigen::Vector2d::Zero(), cb = Eigen::Vector2d::Zero();
-    std::size_t n = 0;
+    std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> pairs;  // (b's, a's)
     for (std::size_t i = 0; i < shared.size(); ++i)
-      if (sa[i] && sb[i]) ca += ua[i], cb += ub[i], ++n;
-    Eigen::Matrix2d r = Eigen::Matrix2d::Identity();
-    if (n > 0) {
-      ca /= static_cast<double>(n);
-      cb /= static_cast<double>(n);
-      Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-      for (std::size_t i = 0; i < shared.size(); ++i)
-        if (sa[i] && sb[i]) cov += (ua[i] - ca) * (ub[i] - cb).transpose();
-      r = internal::closest_rotation(cov);
-    }
+      if (sa[i] && sb[i]) pairs.emplace_back(ub[i], ua[i]);
+    const internal::Rigid_motion_2 onto_a = internal::fit_rigid_motion(pairs);
     std::vector<Eigen::Vector2d> points(pa.uv);
-    for (const Eigen::Vector2d& x : pb.uv) points.push_back(r * (x - cb) + ca);
+    for (const Eigen::Vector2d& x : pb.uv) points.push_back(onto_a(x));
     Piece_shape shape;
     shape.area = shape_[a].area + shape_[b].area;
     shape.outline = std::max(0.0, shape_[a].outline + shape_[b].outline - 2 * seam_length);
