@@ -543,7 +543,8 @@ Tested_split dart_patch(const Surface_mesh& mesh, SeamMap seams, const std::vect
 // the layout's major axis or along it (Local_seam_options::peel): both halves are tested;
 // where one passes, the cut moves across to let it grow (up to max_peel_share) while it still
 // passes, so that it leaves as large a piece as the test allows. Where both pass, both are
-// kept; where neither does, the halving cut is returned with no passed part. No cut when no straight cut gives two discs.
+// kept; where neither does, the halving cut is returned with no passed part. No cut when no
+// straight cut gives two discs.
 template <class SeamMap, class Tester>
 Tested_split peel_patch(const Surface_mesh& mesh, SeamMap seams, const Patch_view& view,
                         const std::vector<Eigen::Vector2d>& layout, const Tester& tester,

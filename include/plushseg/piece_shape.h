@@ -282,8 +282,7 @@ inline Piece_shape measure_piece_shape(const Patch_view& view, const std::vector
   }
   for (const auto& loop : view.boundary_loops())
     for (Halfedge_index h : loop) shape.outline += (uv[view.wedge_at_target(h)] - uv[view.wedge_at_source(h)]).norm();
-  std::vector<Eigen::Vector2d> points(uv);
-  internal::measure_hull(shape, points);
+  internal::measure_hull(shape, uv);
   if (width) shape.width = piece_width(view, uv);
   if (narrowest_below > 0 && view.boundary_loops().size() == 1) {
     std::vector<Eigen::Vector2d> outline;
