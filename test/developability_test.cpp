@@ -578,11 +578,12 @@ TEST(SeamStraightening, SameForAnyThreadCount) {
 
 namespace {
 
-// Triceratops through seam removal, then straightened with `objective`; checks that the pieces
-// stay a partition of passing discs and that hard seams stay, and returns what straightening
-// did (with the seams' W before and after in `weight_before` / `weight_after`).
+// Triceratops through seam removal, then straightened with `objective` (and its outline teeth
+// moved when `teeth` is given, which it then receives); checks that the pieces stay a partition
+// of passing discs and that hard seams stay, and returns what straightening did (with the
+// seams' W before and after in `weight_before` / `weight_after`).
 Seam_straightening_result straighten_triceratops(Seam_path_objective objective, double& weight_before,
-                                                 double& weight_after) {
+                                                 double& weight_after, Outline_teeth_result* teeth = nullptr) {
   Prepared_mesh prepared = load_mesh(test::data_path("triceratops.off"));
   Structural_seams structural = generate_structural_seams(prepared);
   Developable_patch_options options;
@@ -605,7 +606,10 @@ Seam_straightening_result straighten_triceratops(Seam_path_objective objective, 
     if (hard[e]) hard_edges.push_back(e);
   Seam_straightening_options straightening;
   straightening.objective = objective;
-  const Seam_straightening_result r = straighten_piece_seams(prepared, structural, pieces, options, straightening);
+  Outline_teeth_options teeth_options;
+  if (!teeth) teeth_options.max_sweeps = 0;  // the straightening alone
+  const Seam_straightening_result r =
+      straighten_piece_seams(prepared, structural, pieces, options, straightening, teeth_options, teeth);
   weight_after = total_weight();
   EXPECT_GT(r.straightened, 0u);
   EXPECT_LE(r.straightened, r.tried);
@@ -632,6 +636,17 @@ TEST(SeamStraightening, CheapestPathsKeepAPassingPartitionAndSeamsGetCheaper) {
   const Seam_straightening_result r = straighten_triceratops(Seam_path_objective::cheapest, before, after);
   EXPECT_LT(r.cost_after, r.cost_before);
   EXPECT_NEAR(after, before - (r.cost_before - r.cost_after), 1e-9 * before);
+}
+
+// After the straightening, the teeth of the outlines move across: some do, every move shortens
+// the seams, and the pieces stay a partition of passing discs (straighten_triceratops()).
+TEST(OutlineTeeth, OnTriceratopsTheSeamsGetShorterAndThePiecesStayValid) {
+  double before = 0, after = 0;
+  Outline_teeth_result teeth;
+  straighten_triceratops(Seam_path_objective::smooth, before, after, &teeth);
+  EXPECT_GT(teeth.teeth, 0u);
+  EXPECT_GT(teeth.moved, 0u);
+  EXPECT_LT(teeth.seam_length_after, teeth.seam_length_before);
 }
 
 // The default re-traces each segment near its own smoothed curve: the moved seams zigzag less

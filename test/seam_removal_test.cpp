@@ -2,11 +2,13 @@
 #include "test_meshes.h"
 
 #include <plushseg/final_flattening.h>
+#include <plushseg/outline_teeth.h>
 #include <plushseg/pipeline.h>
 #include <plushseg/seam_removal.h>
 
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <set>
 
 using namespace plushseg;
@@ -140,47 +142,75 @@ TEST(SeamRemoval, RemovalNeverBreaksTheTesterOnADataMesh) {
 // A flat unit square (n × n cells, two triangles each), cut along x = ½ and y = ½ into four
 // quadrant pieces, 0 = (low x, low y), 1 = (high x, low y), 2 = (low x, high y), 3; every
 // piece and every merge flattens exactly.
-struct Quadrants {
+// An n × n grid of the unit square, two triangles per cell, cut into pieces by a label per
+// face (label(i, j, t): cell (i, j), t = 0 for the triangle below its diagonal, 1 above), each
+// piece laid out by ARAP.
+struct Grid_pieces {
   Surface_mesh mesh;
   Seam_edge_map seams;
   Seam_vertex_map seam_vertices;
-  std::vector<int> quadrant;  // per face
+  std::vector<int> label;  // per face
   std::vector<Flattened_patch> pieces;
 
-  explicit Quadrants(int n) {
+  Grid_pieces(int n, int count, const std::function<int(int, int, int)>& label_of) {
     std::vector<Vertex_index> v;
     for (int j = 0; j <= n; ++j)
       for (int i = 0; i <= n; ++i) v.push_back(mesh.add_vertex(Point_3(double(i) / n, double(j) / n, 0)));
     auto at = [&](int i, int j) { return v[j * (n + 1) + i]; };
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
-        const int q = (2 * i >= n) + 2 * (2 * j >= n);
         mesh.add_face(at(i, j), at(i + 1, j), at(i + 1, j + 1));
         mesh.add_face(at(i, j), at(i + 1, j + 1), at(i, j + 1));
-        quadrant.push_back(q);
-        quadrant.push_back(q);
+        label.push_back(label_of(i, j, 0));
+        label.push_back(label_of(i, j, 1));
       }
     seams = mesh.add_property_map<Edge_index, bool>("e:seam", false).first;
     seam_vertices = mesh.add_property_map<Vertex_index, bool>("v:seam", false).first;
     for (Edge_index e : mesh.edges())
       if (!mesh.is_border(e) && side(e, 0) != side(e, 1)) set_seam(mesh, seams, seam_vertices, e, true);
-    for (int q = 0; q < 4; ++q) {
+    for (int q = 0; q < count; ++q) {
       std::vector<Face_index> faces;
       for (Face_index f : mesh.faces())
-        if (quadrant[f] == q) faces.push_back(f);
+        if (label[f] == q) faces.push_back(f);
       const Patch_view view(mesh, seams, seam_vertices, faces);
       Developability_result r = Arap_tester{}(view, {});
       EXPECT_TRUE(r.passes);
       pieces.push_back(make_flattened_patch(view, faces, std::move(r)));
     }
   }
-  int side(Edge_index e, int k) const { return quadrant[mesh.face(mesh.halfedge(e, k))]; }
-  // The seam edges between quadrants p and q, sorted.
+  int side(Edge_index e, int k) const { return label[mesh.face(mesh.halfedge(e, k))]; }
+  // The seam edges between pieces p and q, sorted.
   std::vector<Edge_index> shared(int p, int q) const {
     std::vector<Edge_index> out;
     for (Edge_index e : mesh.edges())
       if (seams[e] && std::minmax(side(e, 0), side(e, 1)) == std::minmax(p, q)) out.push_back(e);
     return out;
+  }
+  double seam_length() const {
+    double total = 0;
+    for (Edge_index e : mesh.edges())
+      if (seams[e])
+        total += std::sqrt(CGAL::squared_distance(mesh.point(mesh.vertex(e, 0)), mesh.point(mesh.vertex(e, 1))));
+    return total;
+  }
+};
+
+// The grid in four quadrants, 0 to 3 from the bottom left, row by row.
+struct Quadrants : Grid_pieces {
+  explicit Quadrants(int n)
+      : Grid_pieces(n, 4, [n](int i, int j, int) { return (2 * i >= n) + 2 * (2 * j >= n); }) {}
+};
+
+// A tester that passes the pieces of at most `max_faces` faces, laid out by ARAP: on a flat
+// grid, a stand-in for a curved surface where large pieces fail.
+struct At_most_faces_tester {
+  static constexpr const char* name = "at most";
+  static constexpr double bound_factor = 2.0;
+  std::size_t max_faces;
+  Developability_result operator()(const Patch_view& view, const Developability_options& test) const {
+    Developability_result r = Arap_tester{}(view, test);
+    if (view.number_of_faces() > max_faces) r.passes = false;
+    return r;
   }
 };
 
@@ -361,6 +391,87 @@ TEST(FinalFlattening, StopsOnceEveryRunIsWithinItsTolerance) {
       const double error = worst_run_error(boundary_run_targets(view), p.uv);
       EXPECT_LE(error, tolerance > 0 ? tolerance : 1e-5);
       EXPECT_LE(p.delta, 0.05);
+    }
+  }
+}
+
+// A scrap that no neighbour can absorb is cut anew with one: a strip one cell wide (16 faces,
+// an eighth of the square) beside the rest (112 faces), on a tester that passes at most 100
+// faces, cannot merge, but the square cut across its layout gives two pieces that pass and
+// are no scraps. Without recut_scraps, the scrap stays.
+TEST(SeamRemoval, AScrapNoNeighbourTakesIsCutAnewWithOne) {
+  for (const bool recut : {true, false}) {
+    SCOPED_TRACE(recut);
+    Grid_pieces grid(8, 2, [](int i, int, int) { return i < 1 ? 0 : 1; });
+    const auto hard = grid.mesh.add_property_map<Edge_index, bool>("e:hard_seam", false).first;
+    const auto weights = grid.mesh.add_property_map<Edge_index, double>("e:weight", 1.0).first;
+    Seam_removal_options options;
+    options.small_piece_area = 0.2;  // the strip is a scrap
+    options.recut_scraps = recut;
+    const At_most_faces_tester tester{100};
+    Removal_state<At_most_faces_tester> state(grid.mesh, grid.seams, grid.seam_vertices, hard, weights,
+                                              grid.pieces, tester, options);
+    Seam_removal_result result;
+    internal::absorb_small_pieces(state, Mean_unnaturalness{}, options, result);
+    EXPECT_EQ(result.absorbed_small, 0u);
+    EXPECT_EQ(result.recut_small, recut ? 1u : 0u);
+    const std::vector<Flattened_patch> pieces = state.take_pieces();
+    ASSERT_EQ(pieces.size(), 2u);
+    std::size_t faces = 0;
+    for (const Flattened_patch& p : pieces) {
+      const Patch_view view(grid.mesh, grid.seams, grid.seam_vertices, p.faces);
+      ASSERT_TRUE(view.is_disc());
+      ASSERT_EQ(view.number_of_wedges(), p.uv.size());
+      Developability_result measured;
+      measured.uv = p.uv;
+      measure_flattening(view, Patch_geometry(view), options.test, measured);
+      EXPECT_TRUE(measured.passes);
+      if (recut) EXPECT_LE(p.faces.size(), 100u);
+      EXPECT_GE(p.area, recut ? 0.2 : 0.125 - 1e-9);
+      faces += p.faces.size();
+    }
+    EXPECT_EQ(faces, 128u);
+    // The seams are exactly the cut between the two pieces.
+    std::vector<std::size_t> patch(grid.mesh.number_of_faces());
+    EXPECT_EQ(label_patches(grid.mesh, grid.seams, CGAL::make_property_map(patch)), 2u);
+  }
+}
+
+// A tooth: one triangle of the upper half of the grid that belongs to the lower half sticks
+// into the upper half. Moving it back replaces its two seam edges by one; the seam is then the
+// straight line across the grid, and both pieces still pass with the layouts they have. A hard
+// seam stays where it is.
+TEST(OutlineTeeth, ATriangleStickingIntoItsNeighbourMovesAcross) {
+  for (const bool hard_tooth : {false, true}) {
+    SCOPED_TRACE(hard_tooth);
+    // Cell (3, 4) lies just above the middle; its lower-right triangle (t = 0) is below's.
+    Grid_pieces grid(8, 2, [](int i, int j, int t) { return j >= 4 && !(i == 3 && j == 4 && t == 0) ? 1 : 0; });
+    const auto hard = grid.mesh.add_property_map<Edge_index, bool>("e:hard_seam", false).first;
+    if (hard_tooth)
+      for (Edge_index e : grid.shared(0, 1))
+        hard[e] = true;
+    const double before = grid.seam_length();
+    EXPECT_NEAR(before, 1 - 1.0 / 8 + std::sqrt(2.0) / 8 + 1.0 / 8, 1e-12);
+    std::vector<Flattened_patch> pieces = grid.pieces;
+    const Outline_teeth_result result =
+        move_outline_teeth(grid.mesh, grid.seams, grid.seam_vertices, hard, pieces);
+    EXPECT_EQ(result.teeth, hard_tooth ? 0u : 1u);
+    EXPECT_EQ(result.moved, hard_tooth ? 0u : 1u);
+    EXPECT_NEAR(result.seam_length_before, before, 1e-12);
+    EXPECT_NEAR(result.seam_length_after, hard_tooth ? before : 1.0, 1e-12);
+    EXPECT_NEAR(grid.seam_length(), result.seam_length_after, 1e-12);
+    ASSERT_EQ(pieces.size(), 2u);
+    for (const Flattened_patch& p : pieces) {
+      EXPECT_EQ(p.faces.size(), hard_tooth ? (p.faces.front() == Face_index(0) ? 65u : 63u) : 64u);
+      const Patch_view view(grid.mesh, grid.seams, grid.seam_vertices, p.faces);
+      ASSERT_TRUE(view.is_disc());
+      ASSERT_EQ(view.number_of_wedges(), p.uv.size());
+      for (std::size_t f = 0; f < view.number_of_faces(); ++f) EXPECT_EQ(view.wedges(f), p.corner_wedges[f]);
+      Developability_result measured;
+      measured.uv = p.uv;
+      measure_flattening(view, Patch_geometry(view), {}, measured);
+      EXPECT_TRUE(measured.passes);
+      EXPECT_NEAR(p.area, 0.5 + (hard_tooth ? (p.faces.front() == Face_index(0) ? 1.0 : -1.0) / 128 : 0.0), 1e-12);
     }
   }
 }

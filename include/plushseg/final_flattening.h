@@ -65,6 +65,7 @@ struct Final_flattening_result {
   double worst_mismatch_after = 0;
   double worst_delta = 0;
   std::size_t absorbed_small = 0;  ///< tiny pieces merged into a neighbour at the end
+  std::size_t recut_small = 0;     ///< tiny pieces cut anew with a neighbour at the end
 };
 
 namespace internal {
@@ -259,8 +260,9 @@ Final_flattening_result finalize_pieces(const Surface_mesh& mesh, Seam_edge_map 
 
 /// Splitting pieces that cannot follow their seams leaves some tiny ones, which nobody wants
 /// to cut from fabric. Each is merged into the neighbour with which it passes the test (hard
-/// seams stay), and the pieces are equalised again; if the seams then disagree by more than
-/// `max_mismatch`, everything is left as it was. Returns the pieces merged.
+/// seams stay), or else cut anew with one (Seam_removal_options::recut_scraps), and the pieces
+/// are equalised again; if the seams then disagree by more than `max_mismatch`, everything is
+/// left as it was. Returns the pieces merged or cut anew.
 template <class Tester, class EdgeWeightMap, class HardSeamMap>
 std::size_t absorb_small_final_pieces(const Surface_mesh& mesh, Seam_edge_map seams, Seam_vertex_map seam_vertices,
                                       HardSeamMap hard, EdgeWeightMap weights, std::vector<Flattened_patch>& pieces,
@@ -274,9 +276,8 @@ std::size_t absorb_small_final_pieces(const Surface_mesh& mesh, Seam_edge_map se
                 p.area < Seam_removal_options().small_piece_area * total_area;
   if (!any_small) return 0;
   const std::vector<Flattened_patch> before = pieces;
-  std::vector<Edge_index> seam_edges;
-  for (Edge_index e : mesh.edges())
-    if (seams[e]) seam_edges.push_back(e);
+  std::vector<char> was_seam(mesh.number_of_edges(), 0);  // scraps cut anew add seams too
+  for (Edge_index e : mesh.edges()) was_seam[e.idx()] = seams[e];
   Seam_removal_options removal;
   removal.test = options.test;
   removal.small_piece_faces = options.small_piece_faces;
@@ -287,17 +288,19 @@ std::size_t absorb_small_final_pieces(const Surface_mesh& mesh, Seam_edge_map se
   internal::absorb_small_pieces(state, Mean_unnaturalness{}, removal, merged);
   pieces = state.take_pieces();
   sort_pieces(pieces);
-  if (merged.absorbed_small == 0) return 0;
+  if (merged.absorbed_small == 0 && merged.recut_small == 0) return 0;
   const Final_flattening_result again = equalize_seam_lengths(mesh, seams, seam_vertices, pieces, options);
   if (again.worst_mismatch_after > options.max_mismatch) {
     pieces = before;
-    for (Edge_index e : seam_edges) set_seam(mesh, seams, seam_vertices, e, true);
+    for (Edge_index e : mesh.edges())
+      if (const bool was = was_seam[e.idx()] != 0; seams[e] != was) set_seam(mesh, seams, seam_vertices, e, was);
     return 0;
   }
   result.worst_mismatch_after = again.worst_mismatch_after;
   result.worst_delta = again.worst_delta;
   result.absorbed_small = merged.absorbed_small;
-  return merged.absorbed_small;
+  result.recut_small = merged.recut_small;
+  return merged.absorbed_small + merged.recut_small;
 }
 
 /// What the pieces a user will cut must be, checked on the final layouts: no flipped face, no

@@ -24,6 +24,7 @@
 #include <plushseg/local_seams.h>
 #include <plushseg/errors.h>
 #include <plushseg/mesh_preparation.h>
+#include <plushseg/outline_teeth.h>
 #include <plushseg/internal/cheapest_path.h>
 #include <plushseg/patches.h>
 #include <plushseg/progress.h>
@@ -234,13 +235,16 @@ PLUSHSEG_DECL Seam_removal_result remove_unneeded_seams(Prepared_mesh& prepared,
 
 /// Stage 9b after remove_unneeded_seams(): the seams between pieces re-traced between their
 /// junctions, by default as the smoothest edge path near each (or the cheapest under W, see
-/// Seam_path_objective), where both pieces still pass (see seam_straightening.h), with the
-/// same tester and threshold. Updates "e:seam", "v:seam" and
-/// "f:patch"; hard seams stay.
+/// Seam_path_objective), where both pieces still pass (see seam_straightening.h), then the
+/// teeth of the outlines moved across (`teeth`: see outline_teeth.h; set
+/// `teeth.max_sweeps = 0` to keep them), with the same tester and threshold. Updates
+/// "e:seam", "v:seam" and "f:patch"; hard seams stay.
 PLUSHSEG_DECL Seam_straightening_result straighten_piece_seams(Prepared_mesh& prepared, Structural_seams& structural,
                                                         std::vector<Flattened_patch>& pieces,
                                                         const Developable_patch_options& patch_options,
-                                                        Seam_straightening_options options = {});
+                                                        Seam_straightening_options options = {},
+                                                        Outline_teeth_options teeth = {},
+                                                        Outline_teeth_result* teeth_result = nullptr);
 
 /// Stage 10 after remove_unneeded_seams(): pieces relaxed, both sides of every seam brought to
 /// one length (splitting pieces that cannot follow, see finalize_pieces(), then merging the

@@ -30,6 +30,7 @@
 #include <plushseg/seam_graph.h>
 
 #include <algorithm>
+#include <array>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -105,6 +106,10 @@ struct Seam_removal_options {
   /// flattening of the larger piece, restricted to those faces, would be one of the smaller
   /// piece. The margin keeps near misses, which another start might pass, open. 0: never.
   double contained_failure_margin = 2.0;
+  /// A scrap that no neighbour can absorb is cut anew with one of them: their union, which
+  /// fails, cut in two across its layout as local seams cut (internal::peel_patch()), where
+  /// both parts pass and neither is a scrap. The pieces stay as many; the scrap is gone.
+  bool recut_scraps = true;
 };
 
 struct Seam_removal_result {
@@ -120,6 +125,7 @@ struct Seam_removal_result {
   double min_solidity = 0, max_outline_ratio = 0;  ///< the shape policy's floor, when it has one
   std::size_t removed_segments = 0;  ///< removals that passed, in any pass
   std::size_t absorbed_small = 0;    ///< scraps merged into a neighbour at the end
+  std::size_t recut_small = 0;       ///< scraps cut anew with a neighbour (recut_scraps)
   std::string strategy;
 };
 
@@ -150,6 +156,19 @@ struct Removal_evaluation {
   Piece_shape shape;      ///< the piece's shape: on its flattening, or predicted when refused untested
   double defect_change = 0;  ///< what the merge adds to the pieces' total shape defect
   Flattened_patch piece;  // filled when it passes
+};
+
+/// What cutting two neighbours anew would give (Removal_state::recut()): their union without
+/// the seams between them, cut in two again, both parts passing and neither a scrap.
+struct Recut_evaluation {
+  bool passes = false;
+  std::vector<Edge_index> removed;  ///< sorted: the seams between the two pieces
+  std::vector<Edge_index> cut;      ///< sorted: the new seam
+  std::array<Flattened_patch, 2> parts;  ///< by their lowest face
+  std::array<Piece_shape, 2> shapes;
+  double defect = 0;  ///< the parts' total shape defect
+  double delta = 0;   ///< the larger of the parts' δ
+  std::size_t tests = 0;
 };
 
 /// The state a removal strategy works on: the pieces (each a disc with a passing flattening),
@@ -268,28 +287,8 @@ class Removal_state {
         return ev;
       }
     }
-    std::vector<Face_index> faces = pa.faces;
-    if (a != b) {
-      faces.insert(faces.end(), pieces_[b].faces.begin(), pieces_[b].faces.end());
-      std::sort(faces.begin(), faces.end());
-    }
-    // Seam vertices whose flag changes: endpoints of removed edges left with no seam.
-    std::vector<std::pair<Vertex_index, bool>> changed;
-    for (Edge_index e : edges)
-      for (int k = 0; k < 2; ++k) {
-        const Vertex_index v = mesh_.vertex(e, k);
-        bool any = false;
-        for (Halfedge_index h : CGAL::halfedges_around_target(mesh_.halfedge(v), mesh_)) {
-          const Edge_index g = mesh_.edge(h);
-          any = any || (seams_[g] && !std::binary_search(edges.begin(), edges.end(), g));
-        }
-        changed.emplace_back(v, any);
-      }
-    std::sort(changed.begin(), changed.end());
-    changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
-    const internal::Seam_edge_overlay<> edge_map{seams_, &edges};
-    const internal::Seam_vertex_overlay vertex_map{seam_vertices_, &changed};
-    const Patch_view view(mesh_, edge_map, vertex_map, faces);
+    std::vector<Face_index> faces = faces_of(a, b);
+    const Patch_view view = view_without(edges, faces);
     if (!view.is_disc()) return ev;
     Developability_result r;
     // The shape budget, in area: what the merge may add to the pieces' total shape defect.
@@ -367,6 +366,87 @@ class Removal_state {
     shape_[a] = ev.shape;  // measured on the piece's flattening
     perimeter_[a] = perimeter_of(pieces_[a]);
     ++version_[a];
+  }
+
+  /// The pieces a and b (a ≠ b) cut anew: their union without `edges` (the seams between
+  /// them), which fails the test, cut in two across its layout (internal::peel_patch(), with
+  /// `local`), the part that the cut leaves untested tested too. It passes when both parts pass
+  /// and each has at least small_piece_faces faces, small_piece_area of the surface and
+  /// min_piece_width. Thread-safe as evaluate() is, but holds the shared lock throughout.
+  Recut_evaluation recut(std::vector<Edge_index> edges, int a, int b, const Local_seam_options& local) const {
+    Recut_evaluation out;
+    std::sort(edges.begin(), edges.end());
+    std::shared_lock<std::shared_mutex> lock(mutex_);
+    const Patch_view view = view_without(edges, faces_of(a, b));
+    if (!view.is_disc()) return out;
+    Developability_result whole = tester_(view, options_.test);
+    ++out.tests;
+    if (whole.passes || whole.uv.size() != view.number_of_wedges()) return out;
+    const internal::Seam_edge_overlay<> without{seams_, &edges};
+    internal::Tested_split split = internal::peel_patch(mesh_, without, view, whole.uv, tester_, local);
+    out.tests += split.tests;
+    if (split.cut.empty() || split.passed.empty()) return out;
+    const std::vector<Edge_index> none;
+    const internal::Seam_edge_overlay<internal::Seam_edge_overlay<>> cut_seams{without, &none, &split.cut};
+    const internal::Seam_vertices_of<decltype(cut_seams)> cut_vertices{&mesh_, cut_seams};
+    if (split.passed.size() == 1) {  // a peeled part passed: the rest must pass too
+      const std::vector<Face_index>& peeled = split.passed.front().faces;  // sorted
+      std::vector<Face_index> rest;
+      for (Face_index f : view.faces())
+        if (!std::binary_search(peeled.begin(), peeled.end(), f)) rest.push_back(f);
+      std::sort(rest.begin(), rest.end());
+      if (!Patch_view(mesh_, cut_seams, cut_vertices, rest).is_disc()) return out;
+      Flattened_patch piece;
+      if (!internal::test_with_cut(mesh_, without, split.cut, std::move(rest), tester_, options_.test, nullptr,
+                                   piece, out.tests))
+        return out;
+      split.passed.push_back(std::move(piece));
+    }
+    if (split.passed.size() != 2) return out;
+    std::sort(split.passed.begin(), split.passed.end(),
+              [](const Flattened_patch& x, const Flattened_patch& y) { return x.faces.front() < y.faces.front(); });
+    for (int k = 0; k < 2; ++k) {
+      Flattened_patch& part = split.passed[static_cast<std::size_t>(k)];
+      const Patch_view part_view(mesh_, cut_seams, cut_vertices, part.faces);
+      if (part.faces.size() < options_.small_piece_faces || part.area < options_.small_piece_area * total_area_ ||
+          (options_.min_piece_width > 0 && piece_width(part_view, part.uv) < options_.min_piece_width))
+        return out;
+      out.shapes[k] = shape_policy_(part_view, part.uv);
+      out.defect += part.area * (1 - shape_policy_.quality(out.shapes[k]));
+      out.delta = std::max(out.delta, part.delta);
+      out.parts[k] = std::move(part);
+    }
+    out.removed = std::move(edges);
+    out.cut = std::move(split.cut);
+    out.passes = true;
+    return out;
+  }
+
+  /// Applies a passing recut() of a and b: the seams between them go, the cut comes, and the
+  /// two parts take their places (the one with the lower first face takes the lower index).
+  void apply(int a, int b, Recut_evaluation&& ev) {
+    std::unique_lock<std::shared_mutex> lock(mutex_);
+    ++applied_;
+    for (const auto* list : {&ev.removed, &ev.cut})
+      for (Edge_index e : *list)
+        for (int k = 0; k < 2; ++k) touched_at_[mesh_.vertex(e, k)] = applied_;
+    // The cut may run along a removed seam: remove first, then cut.
+    for (Edge_index e : ev.removed) set_seam(mesh_, seams_, seam_vertices_, e, false);
+    for (Edge_index e : ev.cut) set_seam(mesh_, seams_, seam_vertices_, e, true);
+    seam_edges_.clear();
+    for (Edge_index e : mesh_.edges())
+      if (seams_[e]) seam_edges_.push_back(e);
+    const int ids[2] = {std::min(a, b), std::max(a, b)};
+    for (int k = 0; k < 2; ++k) {
+      const int id = ids[k];
+      for (Face_index f : ev.parts[k].faces) face_piece_[f] = id;
+      pieces_[id] = std::move(ev.parts[k]);
+      shape_[id] = ev.shapes[k];
+      perimeter_[id] = perimeter_of(pieces_[id]);
+      ++version_[id];
+    }
+    // A failure learnt proves something only while pieces grow: these two have shrunk.
+    for (auto& list : failures_of_piece_) list.clear();
   }
 
   /// Remembers a merge that failed clearly (δ above Seam_removal_options::
@@ -519,6 +599,35 @@ class Removal_state {
     alive_.push_back(1);
     version_.push_back(0);
     failures_of_piece_.emplace_back();
+  }
+  // The faces of a and b (a alone for a dart), sorted.
+  std::vector<Face_index> faces_of(int a, int b) const {
+    std::vector<Face_index> faces = pieces_[a].faces;
+    if (a != b) {
+      faces.insert(faces.end(), pieces_[b].faces.begin(), pieces_[b].faces.end());
+      std::sort(faces.begin(), faces.end());
+    }
+    return faces;
+  }
+  // The patch of `faces` on the seams without `edges` (sorted).
+  Patch_view view_without(const std::vector<Edge_index>& edges, const std::vector<Face_index>& faces) const {
+    // Seam vertices whose flag changes: endpoints of removed edges left with no seam.
+    std::vector<std::pair<Vertex_index, bool>> changed;
+    for (Edge_index e : edges)
+      for (int k = 0; k < 2; ++k) {
+        const Vertex_index v = mesh_.vertex(e, k);
+        bool any = false;
+        for (Halfedge_index h : CGAL::halfedges_around_target(mesh_.halfedge(v), mesh_)) {
+          const Edge_index g = mesh_.edge(h);
+          any = any || (seams_[g] && !std::binary_search(edges.begin(), edges.end(), g));
+        }
+        changed.emplace_back(v, any);
+      }
+    std::sort(changed.begin(), changed.end());
+    changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
+    const internal::Seam_edge_overlay<> edge_map{seams_, &edges};
+    const internal::Seam_vertex_overlay vertex_map{seam_vertices_, &changed};
+    return Patch_view(mesh_, edge_map, vertex_map, faces);
   }
   double edge_length(Edge_index e) const {
     return std::sqrt(CGAL::squared_distance(mesh_.point(mesh_.vertex(e, 0)), mesh_.point(mesh_.vertex(e, 1))));
@@ -711,9 +820,33 @@ void absorb_small_pieces(State& state, const Importance& importance,
           best_ev = std::move(ev);
         }
       }
-      if (best < 0) continue;
-      state.apply(shared[best], std::min(p, best), std::max(p, best), std::move(best_ev));
-      ++result.absorbed_small;
+      if (best >= 0) {
+        state.apply(shared[best], std::min(p, best), std::max(p, best), std::move(best_ev));
+        ++result.absorbed_small;
+        merged = true;
+        continue;
+      }
+      if (!options.recut_scraps) continue;
+      // No neighbour takes it: cut it anew with the one that gives the best shapes.
+      Local_seam_options local;
+      local.test = options.test;
+      local.threads = 1;
+      std::vector<Recut_evaluation> recuts(neighbours.size());
+      parallel_for_index(neighbours.size(), options.threads, [&](std::size_t k) {
+        const int q = neighbours[k].first;
+        recuts[k] = state.recut(*neighbours[k].second, p, q, local);
+      });
+      std::size_t chosen = neighbours.size();
+      auto better = [&](const Recut_evaluation& x, const Recut_evaluation& y) {
+        return x.defect < y.defect || (x.defect == y.defect && x.delta < y.delta);
+      };
+      for (std::size_t k = 0; k < neighbours.size(); ++k) {
+        result.tests += recuts[k].tests;
+        if (recuts[k].passes && (chosen == neighbours.size() || better(recuts[k], recuts[chosen]))) chosen = k;
+      }
+      if (chosen == neighbours.size()) continue;
+      state.apply(p, neighbours[chosen].first, std::move(recuts[chosen]));
+      ++result.recut_small;
       merged = true;
     }
     if (!merged) return;

@@ -390,6 +390,7 @@ int run(Command_line& cl) {
   std::vector<plushseg::Flattened_patch> pieces;
   plushseg::Seam_removal_result removed;
   plushseg::Seam_straightening_result straightened;
+  plushseg::Outline_teeth_result teeth;
   plushseg::Final_flattening_result finalized;
   if (local) {
     cl.developable.tester = cl.tester == "arap" ? plushseg::Tester_kind::arap : plushseg::Tester_kind::lpfb;
@@ -459,7 +460,8 @@ int run(Command_line& cl) {
     if (removal) {
       plushseg::Seam_straightening_options straightening;
       straightening.threads = cl.structural.threads;
-      straightened = plushseg::straighten_piece_seams(prepared, seams, pieces, cl.developable, straightening);
+      straightened =
+          plushseg::straighten_piece_seams(prepared, seams, pieces, cl.developable, straightening, {}, &teeth);
     }
     plushseg::Final_flattening_options final_options;
     if (!removal) final_options.small_piece_faces = 0;  // local seams' pieces as they are, sewable
@@ -550,6 +552,7 @@ int run(Command_line& cl) {
       report["seam_removal"] = plushseg::tool::seam_removal_json(removed, report_pieces_before_removal,
                                                                  removed_pieces);
       report["seam_straightening"] = plushseg::tool::seam_straightening_json(straightened);
+      report["outline_teeth"] = plushseg::tool::outline_teeth_json(teeth);
     }
     report["final_flattening"] = plushseg::tool::final_flattening_json(finalized, check);
     const plushseg::tool::Piece_units units{millimetres_per_working_unit, sheet_options.allowance};

@@ -128,6 +128,7 @@ Json seam_removal_json(const Seam_removal_result& r, std::size_t pieces_before,
   j["hard_segments"] = r.hard_segments;
   j["removed_segments"] = r.removed_segments;
   j["absorbed_small_pieces"] = r.absorbed_small;
+  j["recut_small_pieces"] = r.recut_small;
   j["tests"] = r.tests;
   j["rejected_by_bound"] = r.rejected_early;
   j["rejected_containing_failure"] = r.rejected_containing_failure;
@@ -188,6 +189,14 @@ Json pieces_json(const std::vector<Flattened_patch>& pieces, const std::vector<i
                 {"pieces_with_a_neck_under_two_allowances", necked}};
   j["list"] = list;
   return j;
+}
+
+Json outline_teeth_json(const Outline_teeth_result& r) {
+  return Json{{"teeth", r.teeth},
+              {"moved", r.moved},
+              {"sweeps", r.sweeps},
+              {"seam_length_before", r.seam_length_before},
+              {"seam_length_after", r.seam_length_after}};
 }
 
 Json seam_straightening_json(const Seam_straightening_result& r) {

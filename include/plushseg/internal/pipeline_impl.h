@@ -272,7 +272,9 @@ PLUSHSEG_DECL Seam_removal_result remove_unneeded_seams(Prepared_mesh& prepared,
 PLUSHSEG_DECL Seam_straightening_result straighten_piece_seams(Prepared_mesh& prepared, Structural_seams& structural,
                                                         std::vector<Flattened_patch>& pieces,
                                                         const Developable_patch_options& patch_options,
-                                                        Seam_straightening_options options) {
+                                                        Seam_straightening_options options,
+                                                        Outline_teeth_options teeth,
+                                                        Outline_teeth_result* teeth_result) {
   Surface_mesh& mesh = prepared.mesh;
   internal::Stage_timer timer(structural.timings);
   const internal::Seam_maps m(mesh);
@@ -280,6 +282,9 @@ PLUSHSEG_DECL Seam_straightening_result straighten_piece_seams(Prepared_mesh& pr
   const Seam_straightening_result result = internal::with_tester(patch_options, [&](const auto& tester) {
     return straighten_seams(mesh, m.seams, m.seam_vertices, m.hard, m.weight, pieces, tester, options);
   });
+  teeth.test = options.test;
+  const Outline_teeth_result moved = move_outline_teeth(mesh, m.seams, m.seam_vertices, m.hard, pieces, teeth);
+  if (teeth_result) *teeth_result = moved;
   internal::label_faces_by_piece(mesh, pieces);
   timer.lap("seam straightening");
   return result;
