@@ -395,6 +395,65 @@ TEST(FinalFlattening, StopsOnceEveryRunIsWithinItsTolerance) {
   }
 }
 
+// Where pulling the seams towards run_tolerance takes a face past h, an iterate on the way
+// that passes h with every run within half the allowed mismatch is kept. A spherical cap (35°)
+// laid out by ARAP has its rim over 1 % short; with h at the best δ of the iterates within
+// half the mismatch, the last iterate leaves h, and the cap is equalised all the same (it was
+// left as it was before, rim short, for the final flattening to split).
+TEST(FinalFlattening, KeepsAPassingIterateWhereTheLastOneLeavesH) {
+  Surface_mesh mesh = test::icosphere(1.0, 3);
+  auto seams = mesh.add_property_map<Edge_index, bool>("e:seam", false).first;
+  auto seam_vertices = mesh.add_property_map<Vertex_index, bool>("v:seam", false).first;
+  auto in_cap = [&](Face_index f) {
+    double z = 0;
+    for (Vertex_index v : mesh.vertices_around_face(mesh.halfedge(f))) z += mesh.point(v).z() / 3;
+    return z > std::cos(35 * M_PI / 180);
+  };
+  std::vector<Face_index> cap;
+  for (Face_index f : mesh.faces())
+    if (in_cap(f)) cap.push_back(f);
+  for (Edge_index e : mesh.edges())
+    if (in_cap(mesh.face(mesh.halfedge(e, 0))) != in_cap(mesh.face(mesh.halfedge(e, 1))))
+      set_seam(mesh, seams, seam_vertices, e, true);
+  const Patch_view view(mesh, seams, seam_vertices, cap);
+  ASSERT_TRUE(view.is_disc());
+  const Developability_options loose{1.0};
+  const Patch_geometry g(view);
+  Final_flattening_options options;
+  // Soft springs: the rim settles 0.2 % short, never reaching run_tolerance, and δ, after
+  // falling, creeps up again over the last iterations.
+  options.length_weight = 1;
+  Arap_options arap;
+  arap.iterations = options.interior_iterations;
+  arap.tolerance = 1e-9;
+  Developability_result plain;  // ARAP to convergence, the rim free
+  plain.uv = flatten_arap(view, g, flatten_lscm(view, g).uv, arap).uv;
+  const std::vector<Run_target> runs = boundary_run_targets(view);
+  measure_flattening(view, g, loose, plain);
+  ASSERT_TRUE(plain.passes);
+  ASSERT_EQ(runs.size(), 1u);
+  ASSERT_GT(worst_run_error(runs, plain.uv), options.max_mismatch / 2);
+  // The equalisation's own iterates: the best δ among those within half the mismatch, and the
+  // last one's.
+  double best_on_the_way = std::numeric_limits<double>::infinity(), last = 0;
+  const Flattening_monitor watch = [&](const std::vector<Eigen::Vector2d>& uv, std::size_t iteration) {
+    const double error = worst_run_error(runs, uv);
+    last = layout_area_change(view, g, loose, uv).worst;
+    if (iteration > 0 && error <= options.max_mismatch / 2 && error > options.run_tolerance)
+      best_on_the_way = std::min(best_on_the_way, last);
+    return iteration > 0 && error <= options.run_tolerance;
+  };
+  flatten_arap(view, g, plain.uv, arap, watch, {}, options.length_weight, runs);
+  ASSERT_LT(best_on_the_way, last);
+  std::vector<Flattened_patch> pieces{make_flattened_patch(view, cap, std::move(plain))};
+  options.test.threshold = best_on_the_way;
+  const Final_flattening_result r = equalize_seam_lengths(mesh, seams, seam_vertices, pieces, options);
+  EXPECT_EQ(r.equalised_pieces, 1u);
+  EXPECT_LE(pieces[0].delta, options.test.threshold);
+  EXPECT_LE(worst_run_error(runs, pieces[0].uv), options.max_mismatch / 2);
+  EXPECT_GT(worst_run_error(runs, pieces[0].uv), options.run_tolerance);
+}
+
 // A scrap that no neighbour can absorb is cut anew with one: a strip one cell wide (16 faces,
 // an eighth of the square) beside the rest (112 faces), on a tester that passes at most 100
 // faces, cannot merge, but the square cut across its layout gives two pieces that pass and

@@ -215,6 +215,26 @@ class Lpfb_tester {
   }
 };
 
+/// A layout's worst area change (δ under the test's measure) and whether a face is flipped
+/// (flattened area not positive): the test without the outline check, cheap enough to watch
+/// every iteration of a flattening.
+struct Layout_area_change {
+  double worst = 0;
+  bool flipped = false;
+};
+inline Layout_area_change layout_area_change(const Patch_view& patch, const Patch_geometry& g,
+                                             const Developability_options& test,
+                                             const std::vector<Eigen::Vector2d>& uv) {
+  Layout_area_change out;
+  for (std::size_t f = 0; f < patch.number_of_faces(); ++f) {
+    const double a2 = flattened_area(patch, uv, f);
+    if (!(a2 > 0)) out.flipped = true;
+    const double r = g.area[f] > 0 ? a2 / g.area[f] - 1 : 0.0;
+    out.worst = std::max(out.worst, test.measure == Area_measure::absolute ? std::abs(r) : r);
+  }
+  return out;
+}
+
 /// Watches ARAP's iterations for the test's decision: stop as soon as the layout passes
 /// (every face within h, none flipped: a valid flattening, whatever further iterations would
 /// give), or when after `patience` iterations it is still far from passing.
@@ -227,14 +247,7 @@ inline Flattening_monitor decision_monitor(const Patch_view& patch, const Patch_
                                            double hopeless = 3.0) {
   return [&patch, &g, test, &runs, run_tolerance, patience, hopeless](
              const std::vector<Eigen::Vector2d>& uv, std::size_t iteration) {
-    double worst = 0;
-    bool flipped = false;
-    for (std::size_t f = 0; f < patch.number_of_faces(); ++f) {
-      const double a2 = flattened_area(patch, uv, f);
-      if (!(a2 > 0)) flipped = true;
-      const double r = g.area[f] > 0 ? a2 / g.area[f] - 1 : 0.0;
-      worst = std::max(worst, test.measure == Area_measure::absolute ? std::abs(r) : r);
-    }
+    const auto [worst, flipped] = layout_area_change(patch, g, test, uv);
     const bool lengths_ok = worst_run_error(runs, uv) <= run_tolerance;
     if (!flipped && worst <= test.threshold && lengths_ok) return true;
     return iteration >= patience && worst > hopeless * test.threshold;

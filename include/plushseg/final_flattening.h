@@ -129,18 +129,36 @@ inline Final_flattening_result equalize_seam_lengths(const Surface_mesh& mesh, S
     Arap_options arap;
     arap.iterations = options.interior_iterations;
     arap.tolerance = 1e-9;
+    // Pulling the runs all the way to run_tolerance can take a face just past h where an
+    // iterate on the way had every run within half the allowed mismatch and every face within
+    // h: the one of those with the smallest run error is kept as the fallback (bear: 11 pieces
+    // were split for want of it, none are with it; 69 pieces then, 56 now).
+    std::vector<Eigen::Vector2d> fallback;
+    double fallback_error = std::min(run_error(p.uv), options.max_mismatch / 2);
     const Flattening_monitor runs_reached = [&](const std::vector<Eigen::Vector2d>& uv, std::size_t iteration) {
-      return iteration > 0 && run_error(uv) <= options.run_tolerance;
+      const double error = run_error(uv);
+      if (iteration > 0 && error < fallback_error) {
+        const Layout_area_change change = layout_area_change(view, g, options.test, uv);
+        if (!change.flipped && change.worst <= options.test.threshold) {
+          fallback = uv;
+          fallback_error = error;
+        }
+      }
+      return iteration > 0 && options.run_tolerance > 0 && error <= options.run_tolerance;
     };
-    Flattening flat = flatten_arap(view, g, p.uv, arap,
-                                   options.run_tolerance > 0 ? runs_reached : Flattening_monitor(), {},
-                                   options.length_weight, runs);
+    Flattening flat = flatten_arap(view, g, p.uv, arap, runs_reached, {}, options.length_weight, runs);
     Developability_result check;
     if (flat.ok) {
       check.uv = std::move(flat.uv);
       measure_flattening(view, g, options.test, check);
     }
-    if (flat.ok && check.passes && run_error(check.uv) <= run_error(p.uv)) {
+    if (!(flat.ok && check.passes && run_error(check.uv) <= run_error(p.uv)) && !fallback.empty()) {
+      Developability_result second;
+      second.uv = std::move(fallback);
+      measure_flattening(view, g, options.test, second);
+      if (second.passes) check = std::move(second);
+    }
+    if (check.passes && !check.uv.empty() && run_error(check.uv) <= run_error(p.uv)) {
       p.uv = std::move(check.uv);
       p.delta = check.delta;
       outcome[k] = Outcome::equalised;
