@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <functional>
+#include <random>
 #include <set>
 
 using namespace plushseg;
@@ -452,6 +453,41 @@ TEST(FinalFlattening, KeepsAPassingIterateWhereTheLastOneLeavesH) {
   EXPECT_LE(pieces[0].delta, options.test.threshold);
   EXPECT_LE(worst_run_error(runs, pieces[0].uv), options.max_mismatch / 2);
   EXPECT_GT(worst_run_error(runs, pieces[0].uv), options.run_tolerance);
+}
+
+// A piece whose layout cannot be brought to its seams' lengths is laid out afresh by the tester
+// before it is split. Here the left half of a grid comes with its layout scrambled (its seam
+// side far off its length), and the final flattening has a single iteration to equalise it:
+// that fails, but the tester, from its own start, lays it out exactly, so the half stays one
+// piece.
+TEST(FinalFlattening, APieceThatCannotFollowIsLaidOutAfreshBeforeItIsSplit) {
+  Grid_pieces grid(8, 2, [](int i, int, int) { return i < 4 ? 0 : 1; });
+  const auto weights = grid.mesh.add_property_map<Edge_index, double>("e:weight", 1.0).first;
+  std::mt19937 random(7);
+  for (Eigen::Vector2d& x : grid.pieces[0].uv)
+    x += 0.3 * Eigen::Vector2d(double(random()) / random.max() - 0.5, double(random()) / random.max() - 0.5);
+  const Patch_view view(grid.mesh, grid.seams, grid.seam_vertices, grid.pieces[0].faces);
+  const std::vector<Run_target> runs = boundary_run_targets(view);
+  Final_flattening_options options;
+  options.interior_iterations = 1;
+  ASSERT_GT(worst_run_error(runs, grid.pieces[0].uv), options.max_mismatch);
+  Arap_tester tester;
+  tester.run_length_weight = 5;  // as the pipeline's
+  std::vector<Flattened_patch> pieces = grid.pieces;
+  const Final_flattening_result r =
+      finalize_pieces(grid.mesh, grid.seams, grid.seam_vertices, weights, pieces, tester, options);
+  EXPECT_EQ(r.relaid_pieces, 1u);
+  EXPECT_EQ(r.split_pieces, 0u);
+  EXPECT_LE(r.worst_mismatch_after, options.max_mismatch);
+  ASSERT_EQ(pieces.size(), 2u);
+  for (const Flattened_patch& p : pieces) {
+    const Patch_view v(grid.mesh, grid.seams, grid.seam_vertices, p.faces);
+    Developability_result measured;
+    measured.uv = p.uv;
+    measure_flattening(v, Patch_geometry(v), options.test, measured);
+    EXPECT_TRUE(measured.passes) << measured.delta << " " << measured.flipped_faces;
+    EXPECT_LE(worst_run_error(boundary_run_targets(v), p.uv), options.max_mismatch / 2);
+  }
 }
 
 // A scrap that no neighbour can absorb is cut anew with one: a strip one cell wide (16 faces,

@@ -57,6 +57,7 @@ struct Final_flattening_options {
 struct Final_flattening_result {
   std::size_t split_rounds = 0;   ///< rounds of splitting pieces that could not follow
   std::size_t split_pieces = 0;   ///< pieces split so
+  std::size_t relaid_pieces = 0;  ///< pieces that could not follow, laid out afresh instead of split
   std::size_t equalised_pieces = 0;
   std::size_t kept_pieces = 0;  ///< equalising would have failed the test: left as they were
   /// Over all seam segments: max |L₁ − L₂| / ((L₁ + L₂)/2) of the two sides' 2D lengths,
@@ -242,9 +243,36 @@ Final_flattening_result finalize_pieces(const Surface_mesh& mesh, Seam_edge_map 
     std::vector<char> split(pieces.size(), 0);
     for (std::size_t p = 0; p < pieces.size(); ++p)
       split[p] = !failed[p].face_area_change.empty() && pieces[p].faces.size() > 1;
+    // Before one is split, the tester lays it out afresh on the seams as they are now (from
+    // its layout, then from the tester's own start): the seams it passed with may since have
+    // been cut by its neighbours' junctions, and a layout made for the runs it has now may
+    // pass where the one made for the old runs cannot follow.
+    std::vector<char> relaid(pieces.size(), 0);
+    internal::parallel_for_index(pieces.size(), options.threads, [&](std::size_t p) {
+      if (!split[p]) return;
+      const Patch_view view(mesh, seams, seam_vertices, pieces[p].faces);
+      const std::vector<Run_target> runs = boundary_run_targets(view);
+      auto follows = [&](const Developability_result& r) {
+        return r.passes && worst_run_error(runs, r.uv) <= options.max_mismatch / 2;
+      };
+      Developability_result r;
+      if constexpr (supports_warm_start<Tester>::value) r = tester(view, options.test, pieces[p].uv);
+      if (!follows(r)) r = tester(view, options.test);
+      if (!follows(r)) return;
+      pieces[p].uv = std::move(r.uv);
+      pieces[p].delta = r.delta;
+      split[p] = 0;
+      relaid[p] = 1;
+    });
+    const std::size_t relaid_now = static_cast<std::size_t>(std::count(relaid.begin(), relaid.end(), 1));
+    total.relaid_pieces += relaid_now;
     // Nothing to split (only single triangles failed): the pieces stay as they are. (Found by
-    // fuzzing: this used to leave them moved from, empty.)
-    if (std::none_of(split.begin(), split.end(), [](char c) { return c != 0; })) break;
+    // fuzzing: this used to leave them moved from, empty.) Pieces laid out afresh are
+    // equalised again first.
+    if (std::none_of(split.begin(), split.end(), [](char c) { return c != 0; })) {
+      if (relaid_now > 0) continue;
+      break;
+    }
     std::deque<std::vector<Face_index>> parts;
     std::vector<Flattened_patch> kept;
     for (std::size_t k = 0; k < pieces.size(); ++k) {

@@ -218,6 +218,7 @@ Json final_flattening_json(const Final_flattening_result& r, const Pattern_check
   j["worst_seam_mismatch_before"] = r.worst_mismatch_before;
   j["split_rounds"] = r.split_rounds;
   j["split_pieces"] = r.split_pieces;
+  j["relaid_pieces"] = r.relaid_pieces;
   j["equalised_pieces"] = r.equalised_pieces;
   j["kept_pieces"] = r.kept_pieces;
   // Checked on the layouts written, every run.
