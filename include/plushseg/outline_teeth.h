@@ -50,13 +50,13 @@ struct Outline_teeth_result {
   std::size_t teeth = 0;   ///< teeth found in the first sweep
   std::size_t moved = 0;   ///< faces moved across, in all sweeps
   std::size_t sweeps = 0;
-  double seam_length_before = 0, seam_length_after = 0;  ///< 3D, all seams between pieces
+  double seam_length_before = 0, seam_length_after = 0;  ///< 3D, all seam edges (darts too)
 };
 
 /// Moves every tooth of the pieces' outlines across to the neighbour it sticks into, where
-/// both pieces then pass with their layouts as they are (see the file comment). Updates
-/// `seams`, `seam_vertices` and `pieces` (their faces and layouts; the pieces keep their
-/// number and end in sort_pieces() order).
+/// both pieces then pass with their layouts as they are, or relaxed (see the file comment).
+/// Updates `seams`, `seam_vertices` and `pieces` (their faces and layouts; the pieces keep
+/// their number and end in sort_pieces() order).
 /// \pre the pieces are exactly the patches of `seams`, each with a passing layout.
 template <class HardSeamMap>
 Outline_teeth_result move_outline_teeth(const Surface_mesh& mesh, Seam_edge_map seams,

@@ -221,6 +221,8 @@ Json final_flattening_json(const Final_flattening_result& r, const Pattern_check
   j["relaid_pieces"] = r.relaid_pieces;
   j["equalised_pieces"] = r.equalised_pieces;
   j["kept_pieces"] = r.kept_pieces;
+  j["absorbed_small_pieces"] = r.absorbed_small;
+  j["recut_small_pieces"] = r.recut_small;
   // Checked on the layouts written, every run.
   j["checks"] = {{"flipped_faces", check.flipped_faces},
                  {"self_overlapping_pieces", check.self_overlapping_pieces},
