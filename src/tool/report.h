@@ -43,6 +43,7 @@ Json pieces_json(const std::vector<Flattened_patch>& pieces, const std::vector<i
 
 /// Seam straightening: segments moved, and their summed W before and after.
 Json seam_straightening_json(const Seam_straightening_result& result);
+/// Outline teeth: found, moved, sweeps, and the seams' 3D length before and after.
 Json outline_teeth_json(const Outline_teeth_result& result);
 /// The final flattening: what it did, and the checks every run makes on the written layouts.
 Json final_flattening_json(const Final_flattening_result& result, const Pattern_check& check);
