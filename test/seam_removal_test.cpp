@@ -532,6 +532,70 @@ TEST(SeamRemoval, AScrapNoNeighbourTakesIsCutAnewWithOne) {
   }
 }
 
+// The lower half of a 16 × 16 grid with an arm up the right side (x > ¾, y from ½ to ⅞) round
+// its neighbour, which is the rest. Their union fails (at most 400 of its 512 faces pass). The
+// seam between them, 1⅜ long, runs from the left side at y = ½ round the arm to the right side
+// at y = ⅞; reshaping redraws it along the chord between those two ends, y = ½ + ⅜ x (on the
+// grid's edges, 1.155 long): both pieces become trapezoids, which pass. Without rounds,
+// nothing changes.
+TEST(SeamRemoval, AnArmRoundItsNeighbourIsRedrawnAsAStraightSeam) {
+  for (const std::size_t rounds : {std::size_t(6), std::size_t(0)}) {
+    SCOPED_TRACE(rounds);
+    Grid_pieces grid(16, 2, [](int i, int j, int) { return j < 8 || (i >= 12 && j < 14) ? 0 : 1; });
+    const auto hard = grid.mesh.add_property_map<Edge_index, bool>("e:hard_seam", false).first;
+    const auto weights = grid.mesh.add_property_map<Edge_index, double>("e:weight", 1.0).first;
+    const double before = grid.seam_length();
+    ASSERT_NEAR(before, 1.375, 1e-12);
+    Seam_removal_options options;
+    options.reshape_rounds = rounds;
+    const At_most_faces_tester tester{400};
+    Removal_state<At_most_faces_tester> state(grid.mesh, grid.seams, grid.seam_vertices, hard, weights,
+                                              grid.pieces, tester, options);
+    const double defect_before = state.defect(0) + state.defect(1);
+    EXPECT_LT(std::min(state.shape(0).solidity, state.shape(1).solidity), 0.85);  // the arm, and the notch it leaves
+    Seam_removal_result result;
+    internal::reshape_neighbour_pairs(state, Mean_unnaturalness{}, options, result);
+    EXPECT_EQ(result.reshaped_pairs, rounds ? 1u : 0u);
+    EXPECT_LT(state.defect(0) + state.defect(1), rounds ? defect_before - 0.05 : defect_before + 1e-12);
+    const std::vector<Flattened_patch> pieces = state.take_pieces();
+    ASSERT_EQ(pieces.size(), 2u);
+    std::size_t faces = 0;
+    for (const Flattened_patch& p : pieces) {
+      const Patch_view view(grid.mesh, grid.seams, grid.seam_vertices, p.faces);
+      ASSERT_TRUE(view.is_disc());
+      ASSERT_EQ(view.number_of_wedges(), p.uv.size());
+      Developability_result measured;
+      measured.uv = p.uv;
+      measure_flattening(view, Patch_geometry(view), options.test, measured);
+      EXPECT_TRUE(measured.passes);
+      EXPECT_LE(p.faces.size(), 400u);
+      if (rounds) EXPECT_GT(measure_piece_shape(view, p.uv).solidity, 0.9);
+      faces += p.faces.size();
+    }
+    EXPECT_EQ(faces, 512u);
+    std::vector<std::size_t> patch(grid.mesh.number_of_faces());
+    EXPECT_EQ(label_patches(grid.mesh, grid.seams, CGAL::make_property_map(patch)), 2u);
+    // The new seam keeps the old one's ends and follows the chord between them, one edge off
+    // at most.
+    if (rounds) {
+      EXPECT_NEAR(grid.seam_length(), 6 * std::sqrt(2.0) / 16 + 10.0 / 16, 1e-12);
+      for (Edge_index e : grid.mesh.edges()) {
+        if (!grid.seams[e]) continue;
+        for (int k = 0; k < 2; ++k) {
+          const Point_3& x = grid.mesh.point(grid.mesh.vertex(e, k));
+          EXPECT_LE(std::abs(x.y() - (0.5 + 0.375 * x.x())), 1.0 / 16 + 1e-12);
+        }
+      }
+      for (Vertex_index v : grid.mesh.vertices()) {
+        const Point_3& x = grid.mesh.point(v);
+        if ((x.x() == 0 && x.y() == 0.5) || (x.x() == 1 && x.y() == 0.875)) EXPECT_TRUE(grid.seam_vertices[v]);
+      }
+    } else {
+      EXPECT_NEAR(grid.seam_length(), before, 1e-12);
+    }
+  }
+}
+
 // A tooth: one triangle of the upper half of the grid that belongs to the lower half sticks
 // into the upper half. Moving it back replaces its two seam edges by one; the seam is then the
 // straight line across the grid, and both pieces still pass with the layouts they have. A hard

@@ -110,6 +110,18 @@ struct Seam_removal_options {
   /// fails, cut in two across its layout as local seams cut (internal::peel_patch()), where
   /// both parts pass and neither is a scrap. The pieces stay as many; the scrap is gone.
   bool recut_scraps = true;
+  /// Rounds in which neighbours are divided anew where that leaves better shapes, after the
+  /// strategy and before the scraps are absorbed (internal::reshape_neighbour_pairs(),
+  /// Removal_state::reshape(); 0: none). Measured on the seven bundled toys and two kept back
+  /// (mean solidity, mean outline ratio, total pieces, total seam length / √area): none 0.746,
+  /// 1.268, 677, 212.6; 6 rounds 0.770, 1.261, 679, 211.0 (bear 0.775 → 0.826, spot 0.782 →
+  /// 0.843), at about the same time (two flattenings per pair tried, few pairs tried).
+  std::size_t reshape_rounds = 6;
+  /// A pair is divided anew when that lowers the two pieces' total shape defect by at least
+  /// this share of the surface's area (2, 4 chords and 6 rounds: 0.0005 gave a mean solidity of 0.766, 0.0002 0.770).
+  double reshape_gain = 0.0002;
+  /// Chords tried per pair, the most promising first (each two flattenings at most).
+  std::size_t reshape_chords = 4;
 };
 
 struct Seam_removal_result {
@@ -126,6 +138,7 @@ struct Seam_removal_result {
   std::size_t removed_segments = 0;  ///< removals that passed, in any pass
   std::size_t absorbed_small = 0;    ///< scraps merged into a neighbour at the end
   std::size_t recut_small = 0;       ///< scraps cut anew with a neighbour (recut_scraps)
+  std::size_t reshaped_pairs = 0;    ///< neighbours divided anew for shape (reshape_rounds)
   std::string strategy;
 };
 
@@ -158,8 +171,9 @@ struct Removal_evaluation {
   Flattened_patch piece;  // filled when it passes
 };
 
-/// What cutting two neighbours anew would give (Removal_state::recut()): their union without
-/// the seams between them, cut in two again, both parts passing and neither a scrap.
+/// What cutting two neighbours anew would give (Removal_state::recut(), Removal_state::
+/// reshape()): their union without the seams between them, cut in two again, both parts
+/// passing and neither a scrap.
 struct Recut_evaluation {
   bool passes = false;
   std::vector<Edge_index> removed;  ///< sorted: the seams between the two pieces
@@ -168,6 +182,7 @@ struct Recut_evaluation {
   std::array<Piece_shape, 2> shapes;
   double defect = 0;  ///< the parts' total shape defect
   double delta = 0;   ///< the larger of the parts' δ
+  double removed_length = 0, cut_length = 0;  ///< 3D lengths of `removed` and `cut`
   std::size_t tests = 0;
 };
 
@@ -403,26 +418,148 @@ class Removal_state {
       split.passed.push_back(std::move(piece));
     }
     if (split.passed.size() != 2) return out;
-    std::sort(split.passed.begin(), split.passed.end(),
-              [](const Flattened_patch& x, const Flattened_patch& y) { return x.faces.front() < y.faces.front(); });
-    for (int k = 0; k < 2; ++k) {
-      Flattened_patch& part = split.passed[static_cast<std::size_t>(k)];
-      const Patch_view part_view(mesh_, cut_seams, cut_vertices, part.faces);
-      if (part.faces.size() < options_.small_piece_faces || part.area < options_.small_piece_area * total_area_ ||
-          (options_.min_piece_width > 0 && piece_width(part_view, part.uv) < options_.min_piece_width))
-        return out;
-      out.shapes[k] = shape_policy_(part_view, part.uv);
-      out.defect += part.area * (1 - shape_policy_.quality(out.shapes[k]));
-      out.delta = std::max(out.delta, part.delta);
-      out.parts[k] = std::move(part);
-    }
-    out.removed = std::move(edges);
-    out.cut = std::move(split.cut);
-    out.passes = true;
+    accept_parts(std::move(edges), std::move(split.cut), std::move(split.passed), out);
     return out;
   }
 
-  /// Applies a passing recut() of a and b: the seams between them go, the cut comes, and the
+  /// The pieces a and b (a ≠ b) divided anew along a chord of their joined layout (b's
+  /// flattening moved onto a's along the seam they share, as for a merge's warm start), where
+  /// that promises better shapes. The chords run between corners of the union's outline: its
+  /// junctions with two other seams, and the two ends of the seam between a and b. The pieces
+  /// around therefore keep every seam side whole, as their flattenings hold it. Each chord is
+  /// scored by the shapes of the two polygons it cuts the outline into; the `reshape_chords`
+  /// best that leave each part at least half the smaller piece's area, lower the two pieces'
+  /// shape defect by at least `min_gain` and are no longer than the seam between a and b are
+  /// traced along the mesh's edges (internal::hug_line_between()), scored again on the faces
+  /// and tested, both parts from a cold start. Passes as recut() does. Two flattenings per
+  /// chord at most; thread-safe as evaluate() is.
+  Recut_evaluation reshape(std::vector<Edge_index> edges, int a, int b, double min_gain) const {
+    Recut_evaluation out;
+    std::sort(edges.begin(), edges.end());
+    std::shared_lock<std::shared_mutex> lock(mutex_);
+    const Patch_view view = view_without(edges, faces_of(a, b));
+    if (!view.is_disc()) return out;
+    const std::vector<Eigen::Vector2d> layout = warm_start(view, a, b);
+    const internal::Layout_frame frame(view, layout);
+    double removed_length = 0;
+    for (Edge_index e : edges) removed_length += edge_length(e);
+    const double area_3d = pieces_[a].area + pieces_[b].area;
+    const double wanted = defect(a) + defect(b) - min_gain;
+    const std::size_t min_part = std::min(pieces_[a].faces.size(), pieces_[b].faces.size()) / 2 + 1;
+    // The parts' total shape defect on the joined layout (scaled to 3D area); infinity when the
+    // cut does not leave two discs of min_part faces.
+    auto predicted_defect = [&](const std::vector<Edge_index>& cut) {
+      if (cut.empty() || !internal::splits_into_two_discs(view, cut, min_part))
+        return std::numeric_limits<double>::infinity();
+      const std::vector<std::vector<int>> parts = internal::parts_after_cut(view, cut);
+      std::vector<char> first(view.number_of_faces(), 0), second(view.number_of_faces(), 0);
+      for (int f : parts[0]) first[static_cast<std::size_t>(f)] = 1;
+      for (int f : parts[1]) second[static_cast<std::size_t>(f)] = 1;
+      const Piece_shape x = internal::part_shape(view, layout, first), y = internal::part_shape(view, layout, second);
+      return area_3d / std::max(x.area + y.area, 1e-300) *
+             (x.area * (1 - shape_policy_.quality(x)) + y.area * (1 - shape_policy_.quality(y)));
+    };
+    auto length_of = [&](const std::vector<Edge_index>& cut) {
+      double length = 0;
+      for (Edge_index e : cut) length += edge_length(e);
+      return length;
+    };
+    // Tests both parts of `cut` from a cold start (the joined layout folds the two pieces
+    // onto each other); fills `out` when both pass.
+    const internal::Seam_edge_overlay<> without{seams_, &edges};
+    auto test_parts = [&](std::vector<Edge_index> cut) {
+      std::vector<Flattened_patch> parts;
+      for (const std::vector<int>& part : internal::parts_after_cut(view, cut)) {
+        std::vector<Face_index> faces;
+        for (int f : part) faces.push_back(view.faces()[static_cast<std::size_t>(f)]);
+        std::sort(faces.begin(), faces.end());
+        Flattened_patch piece;
+        if (!internal::test_with_cut(mesh_, without, cut, std::move(faces), tester_, options_.test, nullptr, piece,
+                                     out.tests))
+          return;
+        parts.push_back(std::move(piece));
+      }
+      accept_parts(edges, std::move(cut), std::move(parts), out);
+    };
+
+    // The corners of the union's outline: where it meets two other seams (junctions, the
+    // pieces around keep their seam sides whole), and the ends of the seam between a and b.
+    const std::vector<Halfedge_index>& loop = view.boundary_loops().front();
+    const std::size_t n = loop.size();
+    std::vector<int> wedge(n);
+    std::vector<Eigen::Vector2d> at(n);
+    std::vector<double> along(n + 1, 0.0);  // arc length of the outline on the joined layout
+    std::vector<std::size_t> corners;
+    for (std::size_t i = 0; i < n; ++i) {
+      wedge[i] = view.wedge_at_source(loop[i]);
+      at[i] = layout[static_cast<std::size_t>(wedge[i])];
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      along[i + 1] = along[i] + (at[(i + 1) % n] - at[i]).norm();
+      const Vertex_index v = mesh_.source(loop[i]);
+      int degree = 0;
+      bool on_removed = false;
+      for (Halfedge_index h : CGAL::halfedges_around_target(mesh_.halfedge(v), mesh_)) {
+        const Edge_index e = mesh_.edge(h);
+        if (std::binary_search(edges.begin(), edges.end(), e)) on_removed = true;
+        else if (seams_[e] || mesh_.is_border(e)) ++degree;
+      }
+      if (degree >= 3 || on_removed) corners.push_back(i);
+    }
+    // A chord from corner i to corner j (i < j) cuts the outline into the arcs i..j and j..i.
+    auto arc_shape = [&](std::size_t from, std::size_t to) {  // the arc from `from` to `to`, closed
+      Piece_shape shape;
+      std::vector<Eigen::Vector2d> points;
+      for (std::size_t k = from;; k = (k + 1) % n) {
+        points.push_back(at[k]);
+        if (k == to) break;
+      }
+      double twice = 0;
+      for (std::size_t k = 0; k < points.size(); ++k) {
+        const Eigen::Vector2d &p = points[k], &q = points[(k + 1) % points.size()];
+        twice += p.x() * q.y() - p.y() * q.x();
+      }
+      shape.area = std::abs(twice) / 2;
+      const double arc = to >= from ? along[to] - along[from] : along[n] - along[from] + along[to];
+      shape.outline = arc + (at[to] - at[from]).norm();
+      internal::measure_hull(shape, points);
+      return shape;
+    };
+    struct Chord {
+      double defect;
+      std::size_t from, to;
+    };
+    std::vector<Chord> chords;
+    const double least_part = 0.5 * std::min(pieces_[a].area, pieces_[b].area) / area_3d;  // share of the union
+    for (std::size_t x = 0; x < corners.size(); ++x)
+      for (std::size_t y = x + 1; y < corners.size(); ++y) {
+        const std::size_t i = corners[x], j = corners[y];
+        if (j == i + 1 || (i == 0 && j == n - 1)) continue;  // along the outline
+        if ((at[j] - at[i]).norm() > removed_length) continue;
+        const Piece_shape first = arc_shape(i, j), second = arc_shape(j, i);
+        const double total = first.area + second.area;
+        if (!(total > 0) || std::min(first.area, second.area) < least_part * total) continue;
+        const double predicted = area_3d / total *
+                                 (first.area * (1 - shape_policy_.quality(first)) +
+                                  second.area * (1 - shape_policy_.quality(second)));
+        if (predicted < wanted) chords.push_back({predicted, i, j});
+      }
+    std::stable_sort(chords.begin(), chords.end(), [](const Chord& x, const Chord& y) { return x.defect < y.defect; });
+    // The most promising few, traced along the mesh's edges and tested.
+    for (std::size_t k = 0; k < chords.size() && k < options_.reshape_chords; ++k) {
+      const Eigen::Vector2d from = at[chords[k].from], to = at[chords[k].to];
+      if (!((to - from).norm() > 0)) continue;
+      const Eigen::Vector2d d = (to - from).normalized(), normal(-d.y(), d.x());
+      std::vector<Edge_index> cut = internal::hug_line_between(view, layout, frame, {normal, normal.dot(from)},
+                                                               wedge[chords[k].from], wedge[chords[k].to]);
+      if (cut.empty() || cut == edges || length_of(cut) > removed_length || !(predicted_defect(cut) < wanted)) continue;
+      test_parts(std::move(cut));
+      if (out.passes) return out;
+    }
+    return out;
+  }
+
+  /// Applies a passing recut() or reshape() of a and b: the seams between them go, the cut comes, and the
   /// two parts take their places (the one with the lower first face takes the lower index).
   void apply(int a, int b, Recut_evaluation&& ev) {
     std::unique_lock<std::shared_mutex> lock(mutex_);
@@ -599,6 +736,33 @@ class Removal_state {
     alive_.push_back(1);
     version_.push_back(0);
     failures_of_piece_.emplace_back();
+  }
+  // Fills a passing `out` from two parts that passed with `cut` in place of `removed` (both
+  // sorted), when neither is a scrap (small_piece_faces, small_piece_area, min_piece_width).
+  void accept_parts(std::vector<Edge_index> removed, std::vector<Edge_index> cut, std::vector<Flattened_patch> parts,
+                    Recut_evaluation& out) const {
+    const internal::Seam_edge_overlay<> without{seams_, &removed};
+    const std::vector<Edge_index> none;
+    const internal::Seam_edge_overlay<internal::Seam_edge_overlay<>> cut_seams{without, &none, &cut};
+    const internal::Seam_vertices_of<decltype(cut_seams)> cut_vertices{&mesh_, cut_seams};
+    std::sort(parts.begin(), parts.end(),
+              [](const Flattened_patch& x, const Flattened_patch& y) { return x.faces.front() < y.faces.front(); });
+    for (int k = 0; k < 2; ++k) {
+      Flattened_patch& part = parts[static_cast<std::size_t>(k)];
+      const Patch_view part_view(mesh_, cut_seams, cut_vertices, part.faces);
+      if (part.faces.size() < options_.small_piece_faces || part.area < options_.small_piece_area * total_area_ ||
+          (options_.min_piece_width > 0 && piece_width(part_view, part.uv) < options_.min_piece_width))
+        return;
+      out.shapes[k] = shape_policy_(part_view, part.uv);
+      out.defect += part.area * (1 - shape_policy_.quality(out.shapes[k]));
+      out.delta = std::max(out.delta, part.delta);
+      out.parts[k] = std::move(part);
+    }
+    for (Edge_index e : removed) out.removed_length += edge_length(e);
+    for (Edge_index e : cut) out.cut_length += edge_length(e);
+    out.removed = std::move(removed);
+    out.cut = std::move(cut);
+    out.passes = true;
   }
   // The faces of a and b (a alone for a dart), sorted.
   std::vector<Face_index> faces_of(int a, int b) const {
@@ -850,6 +1014,67 @@ void absorb_small_pieces(State& state, const Importance& importance,
       merged = true;
     }
     if (!merged) return;
+  }
+}
+
+// Neighbours divided anew where that leaves better shapes (Seam_removal_options::
+// reshape_rounds): a pair's union divided along a chord between two corners of its outline
+// (Removal_state::reshape()) replaces the two when their total shape defect falls by at least
+// reshape_gain of the surface's area. The piece count stays; an arm that one piece grew round
+// the other goes, and the seam between them becomes a straight line of the layout, no longer
+// than before. In rounds: every pair not tried in its current form is divided anew side by side,
+// and the results are applied in order of the gain, each on pieces no earlier one this round
+// has changed; so the result does not depend on the number of threads.
+template <class State, class Importance>
+void reshape_neighbour_pairs(State& state, const Importance& importance, const Seam_removal_options& options,
+                           Seam_removal_result& result) {
+  std::set<std::tuple<int, std::size_t, int, std::size_t>> tried;  // (a, version, b, version)
+  for (std::size_t round = 0; round < options.reshape_rounds; ++round) {
+    std::map<std::pair<int, int>, std::vector<Edge_index>> shared;
+    std::set<std::pair<int, int>> with_hard;  // a hard seam between them stays inside their union
+    for (const Removal_segment& s : state.segments(importance)) {
+      if (s.piece_a == s.piece_b) continue;
+      const std::pair<int, int> key(std::min(s.piece_a, s.piece_b), std::max(s.piece_a, s.piece_b));
+      if (s.hard) with_hard.insert(key);
+      else shared[key].insert(shared[key].end(), s.edges.begin(), s.edges.end());
+    }
+    std::vector<std::pair<std::pair<int, int>, const std::vector<Edge_index>*>> pairs;
+    for (const auto& [key, edges] : shared) {
+      const auto [a, b] = key;
+      if (with_hard.count(key) || tried.count({a, state.version(a), b, state.version(b)})) continue;
+      tried.insert({a, state.version(a), b, state.version(b)});
+      pairs.emplace_back(key, &edges);
+    }
+    if (pairs.empty()) return;
+    std::vector<Recut_evaluation> recuts(pairs.size());
+    parallel_for_index(pairs.size(), options.threads, [&](std::size_t k) {
+      recuts[k] = state.reshape(*pairs[k].second, pairs[k].first.first, pairs[k].first.second,
+                                options.reshape_gain * state.total_area());
+    });
+    struct Gain {
+      double gain;
+      std::size_t k;
+    };
+    std::vector<Gain> gains;
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      result.tests += recuts[k].tests;
+      const Recut_evaluation& r = recuts[k];
+      if (!r.passes) continue;
+      const auto [a, b] = pairs[k].first;
+      const double gain = state.defect(a) + state.defect(b) - r.defect;
+      if (gain >= options.reshape_gain * state.total_area()) gains.push_back({gain, k});
+    }
+    std::stable_sort(gains.begin(), gains.end(), [](const Gain& x, const Gain& y) { return x.gain > y.gain; });
+    std::set<int> changed;
+    for (const Gain& g : gains) {
+      const auto [a, b] = pairs[g.k].first;
+      if (changed.count(a) || changed.count(b)) continue;
+      state.apply(a, b, std::move(recuts[g.k]));
+      changed.insert(a);
+      changed.insert(b);
+      ++result.reshaped_pairs;
+    }
+    if (changed.empty()) return;
   }
 }
 
@@ -1139,6 +1364,8 @@ Seam_removal_result remove_seams(const Surface_mesh& mesh, Seam_edge_map seams,
     for (const auto& s : before) result.hard_segments += s.hard;
   }
   strategy(state, importance, options, result);
+  internal::report_progress(progress, "seam removal", 0.8);
+  internal::reshape_neighbour_pairs(state, importance, options, result);
   internal::report_progress(progress, "seam removal", 0.9);
   internal::absorb_small_pieces(state, importance, options, result);
   result.pieces = state.take_pieces();

@@ -138,6 +138,11 @@ void add_options(CLI::App& app, Command_line& cl) {
                  "inf: no budget")
       ->check(non_negative_or_infinity)
       ->capture_default_str();
+  app.add_option("--reshape-rounds", cl.removal.removal.reshape_rounds,
+                 "After seam removal, rounds in which two neighbours are divided anew along a "
+                 "straight chord between corners of their outline where that leaves better "
+                 "shapes (0: none)")
+      ->capture_default_str();
   app.add_option("--min-solidity", cl.removal.shape.min_solidity,
                  "Seam removal makes no piece less solid than this (2D area over its convex "
                  "hull's); 0: no floor")

@@ -129,6 +129,7 @@ Json seam_removal_json(const Seam_removal_result& r, std::size_t pieces_before,
   j["removed_segments"] = r.removed_segments;
   j["absorbed_small_pieces"] = r.absorbed_small;
   j["recut_small_pieces"] = r.recut_small;
+  j["reshaped_pairs"] = r.reshaped_pairs;
   j["tests"] = r.tests;
   j["rejected_by_bound"] = r.rejected_early;
   j["rejected_containing_failure"] = r.rejected_containing_failure;

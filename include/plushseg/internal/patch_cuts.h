@@ -316,11 +316,39 @@ inline std::vector<char> faces_above(const Patch_view& view, const Layout_frame&
   return side;
 }
 
+// The edge path through the patch's interior from boundary wedge `from` to boundary wedge `to`
+// that hugs `line`: the cheapest within `corridor` mean edge lengths of the line, at the cost
+// of its layout length times 1 + (distance from the line / mean edge)². Sorted; empty when
+// there is none. O(patch).
+inline std::vector<Edge_index> hug_line_between(const Patch_view& view, const std::vector<Eigen::Vector2d>& uv,
+                                                const Layout_frame& frame, const Layout_line& line, int from, int to,
+                                                double corridor = 3) {
+  std::vector<char> on_boundary(view.number_of_wedges(), 0);
+  for (const auto& loop : view.boundary_loops())
+    for (Halfedge_index h : loop) on_boundary[view.wedge_at_source(h)] = 1;
+  const double limit = corridor * frame.mean_edge;
+  Adjacency graph(view.number_of_wedges());
+  for (const auto& e : view.interior_edges()) {
+    const Eigen::Vector2d mid = (uv[e.wedge_a] + uv[e.wedge_b]) / 2;
+    const double off = line.normal.dot(mid) - line.offset;
+    if (std::abs(off) > limit) continue;
+    const double cost = (uv[e.wedge_a] - uv[e.wedge_b]).norm() * (1 + (off / frame.mean_edge) * (off / frame.mean_edge));
+    const int id = static_cast<int>(static_cast<std::size_t>(e.edge));
+    graph[e.wedge_a].push_back({e.wedge_b, cost, id});
+    graph[e.wedge_b].push_back({e.wedge_a, cost, id});
+  }
+  const Search_tree tree = shortest_paths(
+      graph, {from}, [&](int v) { return v == from || !on_boundary[v]; }, [&](int v) { return v == to; });
+  if (!tree.reached(to)) return {};
+  std::vector<Edge_index> path;
+  for (int id : tree_path(tree, to)) path.push_back(Edge_index(static_cast<Surface_mesh::size_type>(id)));
+  std::sort(path.begin(), path.end());
+  return path;
+}
+
 // A cut snapped to the faces on either side of a line zigzags around it. Re-traced as the edge
-// path between the same two boundary ends that hugs the line: the cheapest path through the
-// patch's interior, within `corridor` mean edge lengths of the line, at the cost of its layout
-// length times 1 + (distance from the line / mean edge)². Returns `cut` unchanged when it is not
-// one path from boundary to boundary or no such path exists. O(patch).
+// path between the same two boundary ends that hugs the line (hug_line_between()). Returns
+// `cut` unchanged when it is not one path from boundary to boundary or no such path exists.
 inline std::vector<Edge_index> hug_line(const Patch_view& view, const std::vector<Eigen::Vector2d>& uv,
                                         const Layout_frame& frame, const Layout_line& line,
                                         const std::vector<Edge_index>& cut, double corridor = 3) {
@@ -336,25 +364,8 @@ inline std::vector<Edge_index> hug_line(const Patch_view& view, const std::vecto
   for (int w = 0; w < static_cast<int>(degree.size()); ++w)
     if (degree[w] > 0 && on_boundary[w]) ends.push_back(w);
   if (ends.size() != 2) return cut;
-  const double limit = corridor * frame.mean_edge;
-  Adjacency graph(view.number_of_wedges());
-  for (const auto& e : view.interior_edges()) {
-    const Eigen::Vector2d mid = (uv[e.wedge_a] + uv[e.wedge_b]) / 2;
-    const double off = line.normal.dot(mid) - line.offset;
-    if (std::abs(off) > limit) continue;
-    const double cost = (uv[e.wedge_a] - uv[e.wedge_b]).norm() * (1 + (off / frame.mean_edge) * (off / frame.mean_edge));
-    const int id = static_cast<int>(static_cast<std::size_t>(e.edge));
-    graph[e.wedge_a].push_back({e.wedge_b, cost, id});
-    graph[e.wedge_b].push_back({e.wedge_a, cost, id});
-  }
-  const int from = ends[0], to = ends[1];
-  const Search_tree tree = shortest_paths(
-      graph, {from}, [&](int v) { return v == from || !on_boundary[v]; }, [&](int v) { return v == to; });
-  if (!tree.reached(to)) return cut;
-  std::vector<Edge_index> path;
-  for (int id : tree_path(tree, to)) path.push_back(Edge_index(static_cast<Surface_mesh::size_type>(id)));
-  std::sort(path.begin(), path.end());
-  return path;
+  std::vector<Edge_index> path = hug_line_between(view, uv, frame, line, ends[0], ends[1], corridor);
+  return path.empty() ? cut : path;
 }
 
 // The cut along `line`: the edges between the faces on its two sides, re-traced along it
