@@ -31,11 +31,12 @@ void as_in_the_paper(Developable_patch_options& patches, Seam_removal_pipeline_o
   removal.removal.shape_budget = std::numeric_limits<double>::infinity();
   removal.shape.min_solidity = 0;
   removal.shape.max_outline_ratio = std::numeric_limits<double>::infinity();
+  removal.removal.reshape_rounds = 0;
 }
 
 Pipeline_run run_pipeline(Prepared_mesh prepared, Strategy_kind strategy = Strategy_kind::compact,
                           std::size_t threads = 0, Structural_seam_options structural = {}, bool paper = false,
-                          Peel_direction peel = Peel_direction::across) {
+                          Peel_direction peel = Peel_direction::across, bool remove_after_reshape = false) {
   Pipeline_run r;
   r.prepared = std::move(prepared);
   structural.threads = threads;
@@ -50,6 +51,7 @@ Pipeline_run run_pipeline(Prepared_mesh prepared, Strategy_kind strategy = Strat
   r.local_tests = local.tests;
   options.strategy = strategy;
   options.removal.threads = threads;
+  options.removal.remove_after_reshape = remove_after_reshape;
   r.removal = remove_unneeded_seams(r.prepared, s, std::move(local), patch_options, options);
   return r;
 }
@@ -138,6 +140,20 @@ TEST(SeamRemoval, RemovalNeverBreaksTheTesterOnADataMesh) {
   EXPECT_GT(r.removal.removed_segments, 0u);
   // Merges containing one that clearly failed are refused without a flattening.
   EXPECT_GT(r.removal.rejected_containing_failure, 0u);
+  EXPECT_GT(r.removal.reshaped_pairs, 0u);
+}
+
+// With remove_after_reshape, the pieces redrawn merge further: no more pieces than without,
+// every one still valid.
+TEST(SeamRemoval, ReshapedPiecesMergeFurtherWhenAsked) {
+  const Polygon_soup soup = read_polygon_soup_file(test::data_path("triceratops.off"));
+  const Pipeline_run once = run_pipeline(prepare_mesh(soup));
+  const Pipeline_run again = run_pipeline(prepare_mesh(soup), Strategy_kind::compact, 0, {}, false,
+                                          Peel_direction::across, true);
+  expect_valid_pieces(again);
+  EXPECT_GE(again.removal.reshaped_pairs, once.removal.reshaped_pairs);
+  EXPECT_GT(again.removal.removed_segments, once.removal.removed_segments);
+  EXPECT_LT(again.removal.pieces.size(), once.removal.pieces.size());
 }
 
 // A flat unit square (n × n cells, two triangles each), cut along x = ½ and y = ½ into four
@@ -355,6 +371,7 @@ TEST(SeamRemoval, SameForAnyThreadCountAndNumbering) {
   EXPECT_EQ(pieces_by_input_face(one), pieces_by_input_face(two));
   EXPECT_EQ(one.removal.tests, two.removal.tests);
   EXPECT_EQ(one.removal.rejected_containing_failure, two.removal.rejected_containing_failure);
+  EXPECT_EQ(one.removal.reshaped_pairs, two.removal.reshaped_pairs);
   // Faces and vertices renumbered.
   Polygon_soup renumbered = soup;
   const std::size_t nv = soup.points.size(), nf = soup.polygons.size();
@@ -536,18 +553,25 @@ TEST(SeamRemoval, AScrapNoNeighbourTakesIsCutAnewWithOne) {
 // its neighbour, which is the rest. Their union fails (at most 400 of its 512 faces pass). The
 // seam between them, 1⅜ long, runs from the left side at y = ½ round the arm to the right side
 // at y = ⅞; reshaping redraws it along the chord between those two ends, y = ½ + ⅜ x (on the
-// grid's edges, 1.155 long): both pieces become trapezoids, which pass. Without rounds,
-// nothing changes.
+// grid's edges, 1.155 long): both pieces become trapezoids, which pass. Without rounds, or
+// when the pieces are better than reshape_quality (both are above the default 0.7), nothing
+// changes.
 TEST(SeamRemoval, AnArmRoundItsNeighbourIsRedrawnAsAStraightSeam) {
-  for (const std::size_t rounds : {std::size_t(6), std::size_t(0)}) {
-    SCOPED_TRACE(rounds);
+  struct Case {
+    std::size_t rounds;
+    double quality;
+  };
+  for (const Case c : {Case{6, 1.0}, Case{0, 1.0}, Case{6, Seam_removal_options{}.reshape_quality}}) {
+    SCOPED_TRACE(testing::Message() << c.rounds << " rounds, quality " << c.quality);
+    const bool rounds = c.rounds > 0 && c.quality >= 1;  // reshaped
     Grid_pieces grid(16, 2, [](int i, int j, int) { return j < 8 || (i >= 12 && j < 14) ? 0 : 1; });
     const auto hard = grid.mesh.add_property_map<Edge_index, bool>("e:hard_seam", false).first;
     const auto weights = grid.mesh.add_property_map<Edge_index, double>("e:weight", 1.0).first;
     const double before = grid.seam_length();
     ASSERT_NEAR(before, 1.375, 1e-12);
     Seam_removal_options options;
-    options.reshape_rounds = rounds;
+    options.reshape_rounds = c.rounds;
+    options.reshape_quality = c.quality;
     const At_most_faces_tester tester{400};
     Removal_state<At_most_faces_tester> state(grid.mesh, grid.seams, grid.seam_vertices, hard, weights,
                                               grid.pieces, tester, options);

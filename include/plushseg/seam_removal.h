@@ -114,14 +114,24 @@ struct Seam_removal_options {
   /// strategy and before the scraps are absorbed (internal::reshape_neighbour_pairs(),
   /// Removal_state::reshape(); 0: none). Measured on the seven bundled toys and two kept back
   /// (mean solidity, mean outline ratio, total pieces, total seam length / √area): none 0.746,
-  /// 1.268, 677, 212.6; 6 rounds 0.770, 1.261, 679, 211.0 (bear 0.775 → 0.826, spot 0.782 →
-  /// 0.843), at about the same time (two flattenings per pair tried, few pairs tried).
+  /// 1.273, 677, 214.2; 6 rounds 0.765, 1.263, 678, 211.6 (bear 0.775 → 0.816, spot 0.782 →
+  /// 0.830); seam removal on bear 0.24 → 0.55 s.
   std::size_t reshape_rounds = 6;
+  /// Only pairs where one of the two pieces' shape quality (PieceShapePolicy::quality()) is at
+  /// most this are tried: reshaping every pair gave a mean solidity of 0.770 for 0.76 s of
+  /// removal on bear.
+  double reshape_quality = 0.7;
   /// A pair is divided anew when that lowers the two pieces' total shape defect by at least
-  /// this share of the surface's area (2, 4 chords and 6 rounds: 0.0005 gave a mean solidity of 0.766, 0.0002 0.770).
+  /// this share of the surface's area (0.0005 gave 0.004 less mean solidity).
   double reshape_gain = 0.0002;
-  /// Chords tried per pair, the most promising first (each two flattenings at most).
+  /// Chords tried per pair, the most promising first (each two flattenings at most; 2 gave
+  /// 0.002 less mean solidity).
   std::size_t reshape_chords = 4;
+  /// Once pairs were reshaped, the greedy pass runs again on the seams of the pieces that
+  /// changed, and the reshaping after it: redrawn pieces often merge where they could not
+  /// (nine toys: 11 pieces fewer, seam length 211.6 → 210.4, mean solidity 0.765 → 0.763), but
+  /// it doubles removal's time on bear again.
+  bool remove_after_reshape = false;
 };
 
 struct Seam_removal_result {
@@ -465,11 +475,19 @@ class Removal_state {
       return length;
     };
     // Tests both parts of `cut` from a cold start (the joined layout folds the two pieces
-    // onto each other); fills `out` when both pass.
+    // onto each other); fills `out` when both pass. The part that grew most beyond the piece
+    // it mostly was is tested first: it is the one likely to fail.
     const internal::Seam_edge_overlay<> without{seams_, &edges};
     auto test_parts = [&](std::vector<Edge_index> cut) {
+      std::vector<std::vector<int>> part_faces = internal::parts_after_cut(view, cut);
+      auto growth = [&](const std::vector<int>& part) {
+        double from_a = 0, from_b = 0;
+        for (int f : part) (face_piece_[view.faces()[static_cast<std::size_t>(f)]] == a ? from_a : from_b) += frame.area[f];
+        return from_a >= from_b ? from_b : from_a;  // what it took from the other piece
+      };
+      if (part_faces.size() == 2 && growth(part_faces[1]) > growth(part_faces[0])) std::swap(part_faces[0], part_faces[1]);
       std::vector<Flattened_patch> parts;
-      for (const std::vector<int>& part : internal::parts_after_cut(view, cut)) {
+      for (const std::vector<int>& part : part_faces) {
         std::vector<Face_index> faces;
         for (int f : part) faces.push_back(view.faces()[static_cast<std::size_t>(f)]);
         std::sort(faces.begin(), faces.end());
@@ -1042,6 +1060,9 @@ void reshape_neighbour_pairs(State& state, const Importance& importance, const S
     for (const auto& [key, edges] : shared) {
       const auto [a, b] = key;
       if (with_hard.count(key) || tried.count({a, state.version(a), b, state.version(b)})) continue;
+      if (std::min(state.shape_policy().quality(state.shape(a)), state.shape_policy().quality(state.shape(b))) >
+          options.reshape_quality)
+        continue;
       tried.insert({a, state.version(a), b, state.version(b)});
       pairs.emplace_back(key, &edges);
     }
@@ -1365,7 +1386,18 @@ Seam_removal_result remove_seams(const Surface_mesh& mesh, Seam_edge_map seams,
   }
   strategy(state, importance, options, result);
   internal::report_progress(progress, "seam removal", 0.8);
+  std::vector<std::size_t> versions(state.pieces());
+  for (std::size_t p = 0; p < versions.size(); ++p) versions[p] = state.version(static_cast<int>(p));
   internal::reshape_neighbour_pairs(state, importance, options, result);
+  // Pieces redrawn can often merge where they could not before: the greedy pass again, on the
+  // seams of the pieces that changed (the others' merges failed as they are), then reshaping.
+  if (options.remove_after_reshape && result.reshaped_pairs > 0) {
+    const std::size_t removed = result.removed_segments;
+    internal::greedy_pass(state, importance, result,
+                          [&](int a, int b) { return state.version(a) == versions[a] && state.version(b) == versions[b]; },
+                          options.threads);
+    if (result.removed_segments > removed) internal::reshape_neighbour_pairs(state, importance, options, result);
+  }
   internal::report_progress(progress, "seam removal", 0.9);
   internal::absorb_small_pieces(state, importance, options, result);
   result.pieces = state.take_pieces();

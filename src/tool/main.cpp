@@ -143,6 +143,9 @@ void add_options(CLI::App& app, Command_line& cl) {
                  "straight chord between corners of their outline where that leaves better "
                  "shapes (0: none)")
       ->capture_default_str();
+  app.add_flag("--remove-after-reshape", cl.removal.removal.remove_after_reshape,
+               "After reshaping, try the merges of the reshaped pieces again, and reshape once more: "
+               "fewer pieces, at about twice seam removal's time");
   app.add_option("--min-solidity", cl.removal.shape.min_solidity,
                  "Seam removal makes no piece less solid than this (2D area over its convex "
                  "hull's); 0: no floor")
