@@ -203,6 +203,17 @@ struct Grid_pieces {
       if (seams[e] && std::minmax(side(e, 0), side(e, 1)) == std::minmax(p, q)) out.push_back(e);
     return out;
   }
+  // Whether `p` is a disc of the current seams whose stored layout passes `test`.
+  testing::AssertionResult laid_out_within(const Flattened_patch& p, const Developability_options& test) const {
+    const Patch_view view(mesh, seams, seam_vertices, p.faces);
+    if (!view.is_disc()) return testing::AssertionFailure() << "not a disc";
+    if (view.number_of_wedges() != p.uv.size()) return testing::AssertionFailure() << "layout of another view";
+    Developability_result measured;
+    measured.uv = p.uv;
+    measure_flattening(view, Patch_geometry(view), test, measured);
+    if (!measured.passes) return testing::AssertionFailure() << "fails, delta " << measured.delta;
+    return testing::AssertionSuccess();
+  }
   double seam_length() const {
     double total = 0;
     for (Edge_index e : mesh.edges())
@@ -531,13 +542,7 @@ TEST(SeamRemoval, AScrapNoNeighbourTakesIsCutAnewWithOne) {
     ASSERT_EQ(pieces.size(), 2u);
     std::size_t faces = 0;
     for (const Flattened_patch& p : pieces) {
-      const Patch_view view(grid.mesh, grid.seams, grid.seam_vertices, p.faces);
-      ASSERT_TRUE(view.is_disc());
-      ASSERT_EQ(view.number_of_wedges(), p.uv.size());
-      Developability_result measured;
-      measured.uv = p.uv;
-      measure_flattening(view, Patch_geometry(view), options.test, measured);
-      EXPECT_TRUE(measured.passes);
+      ASSERT_TRUE(grid.laid_out_within(p, options.test));
       if (recut) EXPECT_LE(p.faces.size(), 100u);
       EXPECT_GE(p.area, recut ? 0.2 : 0.125 - 1e-9);
       faces += p.faces.size();
@@ -585,14 +590,9 @@ TEST(SeamRemoval, AnArmRoundItsNeighbourIsRedrawnAsAStraightSeam) {
     ASSERT_EQ(pieces.size(), 2u);
     std::size_t faces = 0;
     for (const Flattened_patch& p : pieces) {
-      const Patch_view view(grid.mesh, grid.seams, grid.seam_vertices, p.faces);
-      ASSERT_TRUE(view.is_disc());
-      ASSERT_EQ(view.number_of_wedges(), p.uv.size());
-      Developability_result measured;
-      measured.uv = p.uv;
-      measure_flattening(view, Patch_geometry(view), options.test, measured);
-      EXPECT_TRUE(measured.passes);
+      ASSERT_TRUE(grid.laid_out_within(p, options.test));
       EXPECT_LE(p.faces.size(), 400u);
+      const Patch_view view(grid.mesh, grid.seams, grid.seam_vertices, p.faces);
       if (rounds) EXPECT_GT(measure_piece_shape(view, p.uv).solidity, 0.9);
       faces += p.faces.size();
     }

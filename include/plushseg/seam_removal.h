@@ -192,7 +192,6 @@ struct Recut_evaluation {
   std::array<Piece_shape, 2> shapes;
   double defect = 0;  ///< the parts' total shape defect
   double delta = 0;   ///< the larger of the parts' δ
-  double removed_length = 0, cut_length = 0;  ///< 3D lengths of `removed` and `cut`
   std::size_t tests = 0;
 };
 
@@ -776,8 +775,6 @@ class Removal_state {
       out.delta = std::max(out.delta, part.delta);
       out.parts[k] = std::move(part);
     }
-    for (Edge_index e : removed) out.removed_length += edge_length(e);
-    for (Edge_index e : cut) out.cut_length += edge_length(e);
     out.removed = std::move(removed);
     out.cut = std::move(cut);
     out.passes = true;
