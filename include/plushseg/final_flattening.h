@@ -50,6 +50,10 @@ struct Final_flattening_options {
   /// than min_piece_width (the layouts' units; 0: any width).
   std::size_t small_piece_faces = 10;
   double min_piece_width = 0;
+  /// Darts with which a scrap may be absorbed (Seam_removal_options::scrap_darts).
+  std::size_t scrap_darts = Seam_removal_options().scrap_darts;
+  /// Whether a scrap may be shared out among its neighbours (Seam_removal_options::dissolve_scraps).
+  bool dissolve_scraps = Seam_removal_options().dissolve_scraps;
   /// Worker threads, one piece each (0: all available). Results do not depend on it.
   std::size_t threads = 0;
 };
@@ -67,6 +71,8 @@ struct Final_flattening_result {
   double worst_delta = 0;
   std::size_t absorbed_small = 0;  ///< tiny pieces merged into a neighbour at the end
   std::size_t recut_small = 0;     ///< tiny pieces cut anew with a neighbour at the end
+  std::size_t darted_small = 0;    ///< tiny pieces absorbed with darts at the end
+  std::size_t dissolved_small = 0; ///< tiny pieces shared out among neighbours at the end
 };
 
 namespace internal {
@@ -328,13 +334,16 @@ std::size_t absorb_small_final_pieces(const Surface_mesh& mesh, Seam_edge_map se
   removal.test = options.test;
   removal.small_piece_faces = options.small_piece_faces;
   removal.min_piece_width = options.min_piece_width;
+  removal.scrap_darts = options.scrap_darts;
+  removal.dissolve_scraps = options.dissolve_scraps;
   removal.threads = options.threads;
   Removal_state<Tester> state(mesh, seams, seam_vertices, hard, weights, std::move(pieces), tester, removal);
   Seam_removal_result merged;
   internal::absorb_small_pieces(state, Mean_unnaturalness{}, removal, merged);
   pieces = state.take_pieces();
   sort_pieces(pieces);
-  if (merged.absorbed_small == 0 && merged.recut_small == 0) return 0;
+  const std::size_t changed = merged.absorbed_small + merged.recut_small + merged.darted_small + merged.dissolved_small;
+  if (changed == 0) return 0;
   const Final_flattening_result again = equalize_seam_lengths(mesh, seams, seam_vertices, pieces, options);
   if (again.worst_mismatch_after > options.max_mismatch) {
     pieces = before;
@@ -346,7 +355,9 @@ std::size_t absorb_small_final_pieces(const Surface_mesh& mesh, Seam_edge_map se
   result.worst_delta = again.worst_delta;
   result.absorbed_small = merged.absorbed_small;
   result.recut_small = merged.recut_small;
-  return merged.absorbed_small + merged.recut_small;
+  result.darted_small = merged.darted_small;
+  result.dissolved_small = merged.dissolved_small;
+  return changed;
 }
 
 /// What the pieces a user will cut must be, checked on the final layouts: no flipped face, no

@@ -110,6 +110,15 @@ struct Seam_removal_options {
   /// fails, cut in two across its layout as local seams cut (internal::peel_patch()), where
   /// both parts pass and neither is a scrap. The pieces stay as many; the scrap is gone.
   bool recut_scraps = true;
+  /// A scrap that no neighbour can absorb as it is may be absorbed with darts: the union,
+  /// which fails, slit from its outline into the cone points the merge put inside it
+  /// (internal::dart_patch()), up to this many darts (0: none). Tried before recut_scraps, as
+  /// it leaves one piece fewer.
+  std::size_t scrap_darts = 2;
+  /// A scrap that no neighbour can absorb as it is may be shared out among its neighbours,
+  /// each face to the nearest (Removal_state::dissolve()), where each grown neighbour passes.
+  /// Tried first of these three.
+  bool dissolve_scraps = true;
   /// Rounds in which neighbours are divided anew where that leaves better shapes, after the
   /// strategy and before the scraps are absorbed (internal::reshape_neighbour_pairs(),
   /// Removal_state::reshape(); 0: none). Measured on the seven bundled toys and two kept back
@@ -148,6 +157,8 @@ struct Seam_removal_result {
   std::size_t removed_segments = 0;  ///< removals that passed, in any pass
   std::size_t absorbed_small = 0;    ///< scraps merged into a neighbour at the end
   std::size_t recut_small = 0;       ///< scraps cut anew with a neighbour (recut_scraps)
+  std::size_t darted_small = 0;      ///< scraps absorbed with darts (scrap_darts)
+  std::size_t dissolved_small = 0;   ///< scraps shared out among neighbours (dissolve_scraps)
   std::size_t reshaped_pairs = 0;    ///< neighbours divided anew for shape (reshape_rounds)
   std::string strategy;
 };
@@ -178,6 +189,10 @@ struct Removal_evaluation {
   bool shape_refused = false;  ///< refused by the shape budget (Seam_removal_options::shape_budget)
   Piece_shape shape;      ///< the piece's shape: on its flattening, or predicted when refused untested
   double defect_change = 0;  ///< what the merge adds to the pieces' total shape defect
+  std::vector<Edge_index> darts;  ///< sorted: seams the merge adds (evaluate_with_darts())
+  std::size_t dart_tests = 0;     ///< flattenings evaluate_with_darts() ran
+  /// With a cold retry that failed: its result, from which darts start (evaluate_with_darts()).
+  Developability_result cold_failure;
   Flattened_patch piece;  // filled when it passes
 };
 
@@ -192,6 +207,20 @@ struct Recut_evaluation {
   std::array<Piece_shape, 2> shapes;
   double defect = 0;  ///< the parts' total shape defect
   double delta = 0;   ///< the larger of the parts' δ
+  std::size_t tests = 0;
+};
+
+/// What dissolving a scrap into its neighbours would give (Removal_state::dissolve()): each of
+/// its faces given to the nearest neighbour, every neighbour that grows passing the test.
+struct Dissolve_evaluation {
+  bool passes = false;
+  std::vector<Edge_index> removed;  ///< sorted: seams that go
+  std::vector<Edge_index> added;    ///< sorted: seams that come, between neighbours, inside the scrap
+  std::vector<int> grown;           ///< the neighbours that grow
+  std::vector<Flattened_patch> pieces;  ///< their new flattenings, in that order
+  std::vector<Piece_shape> shapes;      ///< and shapes
+  double defect_change = 0;  ///< what it adds to the pieces' total shape defect
+  double delta = 0;          ///< the largest δ of the grown pieces
   std::size_t tests = 0;
 };
 
@@ -354,7 +383,10 @@ class Removal_state {
     ev.flattened = true;
     ev.delta = r.delta;
     ev.passes = r.passes;
-    if (!r.passes) return ev;
+    if (!r.passes) {
+      if (cold_retry) ev.cold_failure = std::move(r);
+      return ev;
+    }
     ev.shape = shape_policy_(view, r.uv);
     ev.defect_change = defect_after(ev.shape) - defect_before;
     if (weigh_shape && shape_refused(ev.shape, ev.defect_change, budget)) {
@@ -366,17 +398,66 @@ class Removal_state {
     return ev;
   }
 
-  // Applies a passing evaluation: the seams go, b (if different) joins a.
+  /// The pieces a and b (a ≠ b) merged across `edges` where their union fails the test, with
+  /// darts (internal::dart_patch(), up to `local.max_darts`): slits from the outline into the
+  /// cone points the merge put inside. Passes when the union with its darts passes; the shape
+  /// budget is not weighed (it is for scraps, which are worse left on the sheet). The darts come
+  /// in the evaluation's `darts`. `whole`, when it is the union's failed test from a cold
+  /// start (Removal_evaluation::cold_failure), spares that test. Thread-safe as evaluate() is,
+  /// but holds the shared lock throughout.
+  Removal_evaluation evaluate_with_darts(std::vector<Edge_index> edges, int a, int b, const Local_seam_options& local,
+                                         Developability_result whole = {}) const {
+    Removal_evaluation ev;
+    std::sort(edges.begin(), edges.end());
+    std::shared_lock<std::shared_mutex> lock(mutex_);
+    ev.version_a = version_[a];
+    ev.version_b = version_[b];
+    std::vector<Face_index> faces = faces_of(a, b);
+    const Patch_view view = view_without(edges, faces);
+    if (!view.is_disc() || local.max_darts == 0) return ev;
+    if (whole.passes || whole.face_area_change.size() != view.number_of_faces()) {
+      whole = tester_(view, options_.test);
+      ev.dart_tests = 1;
+    }
+    ev.flattened = true;
+    ev.delta = whole.delta;
+    if (whole.passes) return ev;  // evaluate() with its cold retry takes it without darts
+    const internal::Seam_edge_overlay<> without{seams_, &edges};
+    internal::Tested_split split = internal::dart_patch(mesh_, without, faces, std::move(whole), tester_, local);
+    ev.dart_tests += split.tests;
+    if (split.cut.empty() || split.passed.size() != 1) return ev;
+    const std::vector<Edge_index> none;
+    const internal::Seam_edge_overlay<internal::Seam_edge_overlay<>> dart_seams{without, &none, &split.cut};
+    const internal::Seam_vertices_of<decltype(dart_seams)> dart_vertices{&mesh_, dart_seams};
+    const Patch_view darted(mesh_, dart_seams, dart_vertices, split.passed.front().faces);
+    ev.passes = true;
+    ev.delta = split.passed.front().delta;
+    ev.shape = shape_policy_(darted, split.passed.front().uv);
+    ev.defect_change = defect_change(a, b, ev.shape);
+    ev.darts = std::move(split.cut);
+    ev.piece = std::move(split.passed.front());
+    return ev;
+  }
+
+  // Applies a passing evaluation: the seams go, b (if different) joins a, the darts come.
   void apply(const std::vector<Edge_index>& edges, int a, int b, Removal_evaluation&& ev) {
     std::unique_lock<std::shared_mutex> lock(mutex_);
     ++applied_;
     // The seams at these vertices change: so do the junctions of every piece there.
-    for (Edge_index e : edges)
-      for (int k = 0; k < 2; ++k) touched_at_[mesh_.vertex(e, k)] = applied_;
+    for (const auto* list : {&edges, &std::as_const(ev.darts)})
+      for (Edge_index e : *list)
+        for (int k = 0; k < 2; ++k) touched_at_[mesh_.vertex(e, k)] = applied_;
     for (Edge_index e : edges) set_seam(mesh_, seams_, seam_vertices_, e, false);
     seam_edges_.erase(std::remove_if(seam_edges_.begin(), seam_edges_.end(),
                                      [&](Edge_index e) { return !seams_[e]; }),
                       seam_edges_.end());
+    if (!ev.darts.empty()) {
+      for (Edge_index e : ev.darts) set_seam(mesh_, seams_, seam_vertices_, e, true);
+      seam_edges_.insert(seam_edges_.end(), ev.darts.begin(), ev.darts.end());
+      std::sort(seam_edges_.begin(), seam_edges_.end());  // in the mesh's order, as built
+      // A failure learnt proves something only while pieces are as cut as before.
+      for (auto& list : failures_of_piece_) list.clear();
+    }
     if (a != b) {
       for (Face_index f : pieces_[b].faces) face_piece_[f] = a;
       pieces_[b] = Flattened_patch();
@@ -574,6 +655,183 @@ class Removal_state {
       if (out.passes) return out;
     }
     return out;
+  }
+
+  /// Piece p dissolved into its neighbours: each of its faces goes to the neighbour nearest
+  /// to it across p (distances between face centroids, from the seams p shares with each, not
+  /// across hard seams), so new seams run between the neighbours inside p. Where a scrap sits
+  /// on a cone point (a horn's tip, a claw), no neighbour can take all of it, but each can take
+  /// its side and the point stays on a seam. Every neighbour that grows is tested (warm from
+  /// its layout and p's, then cold); one that fails gives its share to the others, until at
+  /// least two remain. Thread-safe as evaluate() is, but holds the shared lock throughout.
+  Dissolve_evaluation dissolve(int p) const {
+    Dissolve_evaluation out;
+    std::shared_lock<std::shared_mutex> lock(mutex_);
+    const std::vector<Face_index>& faces = pieces_[p].faces;  // sorted
+    const int n = static_cast<int>(faces.size());
+    auto local = [&](Face_index f) {
+      const auto it = std::lower_bound(faces.begin(), faces.end(), f);
+      return it != faces.end() && *it == f ? static_cast<int>(it - faces.begin()) : -1;
+    };
+    auto centroid = [&](Face_index f) {
+      Eigen::Vector3d c = Eigen::Vector3d::Zero();
+      for (Vertex_index v : mesh_.vertices_around_face(mesh_.halfedge(f))) {
+        const auto& x = mesh_.point(v);
+        c += Eigen::Vector3d(x.x(), x.y(), x.z()) / 3;
+      }
+      return c;
+    };
+    auto point = [&](Vertex_index v) {
+      const auto& x = mesh_.point(v);
+      return Eigen::Vector3d(x.x(), x.y(), x.z());
+    };
+    // The faces of p, then one source node per neighbour, joined to the faces along their seams.
+    std::vector<int> neighbours;
+    internal::Adjacency graph(static_cast<std::size_t>(n));
+    std::vector<std::tuple<int, int, double>> seeds;  // (neighbour, face, length)
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector3d c = centroid(faces[static_cast<std::size_t>(i)]);
+      for (Halfedge_index h : CGAL::halfedges_around_face(mesh_.halfedge(faces[static_cast<std::size_t>(i)]), mesh_)) {
+        const Edge_index e = mesh_.edge(h);
+        const Halfedge_index o = mesh_.opposite(h);
+        if (mesh_.is_border(o) || hard_[e]) continue;
+        const Face_index g = mesh_.face(o);
+        const double length = (centroid(g) - c).norm();
+        if (const int j = local(g); j >= 0) {
+          graph[static_cast<std::size_t>(i)].push_back({j, length, -1});
+        } else {
+          const double half = (0.5 * (point(mesh_.source(h)) + point(mesh_.target(h))) - c).norm();
+          seeds.emplace_back(face_piece_[g], i, half);
+          neighbours.push_back(face_piece_[g]);
+        }
+      }
+    }
+    std::sort(neighbours.begin(), neighbours.end());
+    neighbours.erase(std::unique(neighbours.begin(), neighbours.end()), neighbours.end());
+    if (neighbours.size() < 2) return out;
+    std::vector<char> allowed(neighbours.size(), 1);
+    for (;;) {
+      std::size_t left = 0;
+      for (char x : allowed) left += x;
+      if (left < 2) return out;
+      internal::Adjacency search = graph;
+      std::vector<int> sources;
+      for (std::size_t k = 0; k < neighbours.size(); ++k) {
+        search.emplace_back();
+        if (allowed[k]) sources.push_back(n + static_cast<int>(k));
+      }
+      for (const auto& [q, i, length] : seeds) {
+        const std::size_t k = static_cast<std::size_t>(
+            std::lower_bound(neighbours.begin(), neighbours.end(), q) - neighbours.begin());
+        search[static_cast<std::size_t>(n) + k].push_back({i, length, -1});
+      }
+      const internal::Search_tree tree = internal::shortest_paths(search, sources);
+      std::vector<int> label(static_cast<std::size_t>(n), -1);  // the neighbour each face goes to
+      for (int i = 0; i < n; ++i) {
+        if (!tree.reached(i)) return out;
+        int v = i;
+        while (tree.parent_node[static_cast<std::size_t>(v)] >= 0) v = tree.parent_node[static_cast<std::size_t>(v)];
+        label[static_cast<std::size_t>(i)] = neighbours[static_cast<std::size_t>(v - n)];
+      }
+      auto piece_of = [&](Face_index f) {
+        const int i = local(f);
+        return i >= 0 ? label[static_cast<std::size_t>(i)] : face_piece_[f];
+      };
+      std::vector<Edge_index> removed, added;
+      for (Face_index f : faces)
+        for (Halfedge_index h : CGAL::halfedges_around_face(mesh_.halfedge(f), mesh_)) {
+          const Edge_index e = mesh_.edge(h);
+          const Halfedge_index o = mesh_.opposite(h);
+          const bool seam = mesh_.is_border(o) || hard_[e] || piece_of(f) != piece_of(mesh_.face(o));
+          if (seams_[e] && !seam) removed.push_back(e);
+          if (!seams_[e] && seam) added.push_back(e);
+        }
+      for (auto* list : {&removed, &added}) {
+        std::sort(list->begin(), list->end());
+        list->erase(std::unique(list->begin(), list->end()), list->end());
+      }
+      std::vector<int> grown;
+      std::vector<std::vector<Face_index>> grown_faces;
+      for (std::size_t k = 0; k < neighbours.size(); ++k) {
+        std::vector<Face_index> mine;
+        for (int i = 0; i < n; ++i)
+          if (label[static_cast<std::size_t>(i)] == neighbours[k]) mine.push_back(faces[static_cast<std::size_t>(i)]);
+        if (mine.empty()) continue;
+        mine.insert(mine.end(), pieces_[neighbours[k]].faces.begin(), pieces_[neighbours[k]].faces.end());
+        std::sort(mine.begin(), mine.end());
+        grown.push_back(neighbours[k]);
+        grown_faces.push_back(std::move(mine));
+      }
+      const internal::Seam_edge_overlay<> new_seams{seams_, &removed, &added};
+      const internal::Seam_vertices_of<decltype(new_seams)> new_vertices{&mesh_, new_seams};
+      std::vector<Flattened_patch> tested(grown.size());
+      std::vector<char> passed(grown.size(), 0);
+      std::vector<std::size_t> tests(grown.size(), 0);
+      internal::parallel_for_index(grown.size(), options_.threads, [&](std::size_t k) {
+        const Patch_view view(mesh_, new_seams, new_vertices, grown_faces[k]);
+        if (!view.is_disc()) return;
+        Developability_result r;
+        if constexpr (supports_warm_start<Tester>::value) {
+          r = tester_(view, options_.test, internal::joined_layout(view, pieces_[grown[k]], &pieces_[p]));
+          ++tests[k];
+          if (!r.passes) r = tester_(view, options_.test), ++tests[k];
+        } else {
+          r = tester_(view, options_.test);
+          ++tests[k];
+        }
+        if (!r.passes) return;
+        tested[k] = make_flattened_patch(view, grown_faces[k], std::move(r));
+        passed[k] = 1;
+      });
+      for (std::size_t t : tests) out.tests += t;
+      bool all = true;
+      for (std::size_t k = 0; k < grown.size(); ++k)
+        if (!passed[k]) {
+          all = false;
+          allowed[static_cast<std::size_t>(std::lower_bound(neighbours.begin(), neighbours.end(), grown[k]) -
+                                           neighbours.begin())] = 0;
+        }
+      if (!all) continue;
+      out.defect_change = -defect(p);
+      for (std::size_t k = 0; k < grown.size(); ++k) {
+        const Patch_view view(mesh_, new_seams, new_vertices, tested[k].faces);
+        out.shapes.push_back(shape_policy_(view, tested[k].uv));
+        out.defect_change += tested[k].area * (1 - shape_policy_.quality(out.shapes.back())) - defect(grown[k]);
+        out.delta = std::max(out.delta, tested[k].delta);
+      }
+      out.removed = std::move(removed);
+      out.added = std::move(added);
+      out.grown = std::move(grown);
+      out.pieces = std::move(tested);
+      out.passes = true;
+      return out;
+    }
+  }
+
+  /// Applies a passing dissolve() of p: its faces go to the neighbours that grow, with their
+  /// new flattenings, and the seams change as it says.
+  void apply(int p, Dissolve_evaluation&& ev) {
+    std::unique_lock<std::shared_mutex> lock(mutex_);
+    ++applied_;
+    for (const auto* list : {&ev.removed, &ev.added})
+      for (Edge_index e : *list)
+        for (int k = 0; k < 2; ++k) touched_at_[mesh_.vertex(e, k)] = applied_;
+    for (Edge_index e : ev.removed) set_seam(mesh_, seams_, seam_vertices_, e, false);
+    for (Edge_index e : ev.added) set_seam(mesh_, seams_, seam_vertices_, e, true);
+    seam_edges_.clear();
+    for (Edge_index e : mesh_.edges())
+      if (seams_[e]) seam_edges_.push_back(e);
+    for (std::size_t k = 0; k < ev.grown.size(); ++k) {
+      const int q = ev.grown[k];
+      for (Face_index f : ev.pieces[k].faces) face_piece_[f] = q;
+      pieces_[q] = std::move(ev.pieces[k]);
+      shape_[q] = ev.shapes[k];
+      perimeter_[q] = perimeter_of(pieces_[q]);
+      ++version_[q];
+    }
+    pieces_[p] = Flattened_patch();
+    alive_[p] = 0;
+    for (auto& list : failures_of_piece_) list.clear();
   }
 
   /// Applies a passing recut() or reshape() of a and b: the seams between them go, the cut comes, and the
@@ -972,44 +1230,102 @@ void absorb_small_pieces(State& state, const Importance& importance,
       const int p = order[i];
       tried.insert({p, state.version(p)});
       std::map<int, std::vector<Edge_index>> shared;
+      std::map<int, std::vector<const Removal_segment*>> shared_segments;
       for (const Removal_segment& s : segments) {
         if (s.hard || s.piece_a == s.piece_b) continue;
-        if (s.piece_a == p) shared[s.piece_b].insert(shared[s.piece_b].end(), s.edges.begin(), s.edges.end());
-        if (s.piece_b == p) shared[s.piece_a].insert(shared[s.piece_a].end(), s.edges.begin(), s.edges.end());
+        for (const auto& [x, y] : {std::pair(s.piece_a, s.piece_b), std::pair(s.piece_b, s.piece_a)})
+          if (x == p) {
+            shared[y].insert(shared[y].end(), s.edges.begin(), s.edges.end());
+            shared_segments[y].push_back(&s);
+          }
       }
       // Pairs that failed during removal are tried again, from a cold start too: a tiny
       // piece left on the sheet is worse than one more flattening. The neighbours are
       // evaluated side by side and decided in order.
       std::vector<std::pair<int, const std::vector<Edge_index>*>> neighbours;
       for (const auto& [q, edges] : shared) neighbours.emplace_back(q, &edges);
-      std::vector<Removal_evaluation> evaluations(neighbours.size());
-      parallel_for_index(neighbours.size(), options.threads, [&](std::size_t k) {
-        const int q = neighbours[k].first;
-        evaluations[k] = state.evaluate(*neighbours[k].second, std::min(p, q), std::max(p, q), true);
-      });
-      int best = -1;
-      Removal_evaluation best_ev;
+      std::vector<std::pair<int, const std::vector<Edge_index>*>> merges = neighbours;
+      auto evaluate_merges = [&](std::size_t from) {
+        std::vector<Removal_evaluation> out(merges.size() - from);
+        parallel_for_index(out.size(), options.threads, [&](std::size_t k) {
+          const int q = merges[from + k].first;
+          out[k] = state.evaluate(*merges[from + k].second, std::min(p, q), std::max(p, q), true);
+        });
+        return out;
+      };
+      std::vector<Removal_evaluation> evaluations = evaluate_merges(0);
+      // Where the union is no disc, p and q share more than one run of seam (p wedged between
+      // q and others): merged across one of those runs alone, the union is a disc, and the
+      // other runs are sewn to each other.
       for (std::size_t k = 0; k < neighbours.size(); ++k) {
-        const int q = neighbours[k].first;
+        const Removal_evaluation& ev = evaluations[k];
+        const auto& runs = shared_segments[neighbours[k].first];
+        if (ev.flattened || ev.early_reject || ev.shape_refused || ev.contains_failure || runs.size() < 2) continue;
+        for (const Removal_segment* s : runs) merges.emplace_back(neighbours[k].first, &s->edges);
+      }
+      if (merges.size() > neighbours.size())
+        for (Removal_evaluation& ev : evaluate_merges(neighbours.size())) evaluations.push_back(std::move(ev));
+      int best = -1;
+      const std::vector<Edge_index>* best_edges = nullptr;
+      Removal_evaluation best_ev;
+      for (std::size_t k = 0; k < merges.size(); ++k) {
+        const int q = merges[k].first;
         Removal_evaluation& ev = evaluations[k];
         ++result.tests;
         if (ev.passes && (best < 0 || ev.defect_change < best_ev.defect_change ||
                           (ev.defect_change == best_ev.defect_change && ev.delta < best_ev.delta))) {
           best = q;
+          best_edges = merges[k].second;
           best_ev = std::move(ev);
         }
       }
       if (best >= 0) {
-        state.apply(shared[best], std::min(p, best), std::max(p, best), std::move(best_ev));
+        state.apply(*best_edges, std::min(p, best), std::max(p, best), std::move(best_ev));
         ++result.absorbed_small;
         merged = true;
         continue;
       }
-      if (!options.recut_scraps) continue;
-      // No neighbour takes it: cut it anew with the one that gives the best shapes.
+      if (options.dissolve_scraps) {
+        // No neighbour takes all of it: perhaps each takes its side.
+        Dissolve_evaluation dissolved = state.dissolve(p);
+        result.tests += dissolved.tests;
+        if (dissolved.passes) {
+          state.apply(p, std::move(dissolved));
+          ++result.dissolved_small;
+          merged = true;
+          continue;
+        }
+      }
       Local_seam_options local;
       local.test = options.test;
       local.threads = 1;
+      if (options.scrap_darts > 0) {
+        // No neighbour takes it as it is: perhaps one does with a dart or two.
+        local.max_darts = options.scrap_darts;
+        std::vector<Removal_evaluation> darted(neighbours.size());
+        parallel_for_index(neighbours.size(), options.threads, [&](std::size_t k) {
+          const int q = neighbours[k].first;
+          darted[k] = state.evaluate_with_darts(*neighbours[k].second, std::min(p, q), std::max(p, q), local,
+                                                std::move(evaluations[k].cold_failure));
+        });
+        for (std::size_t k = 0; k < neighbours.size(); ++k) {
+          Removal_evaluation& ev = darted[k];
+          result.tests += ev.dart_tests;
+          if (ev.passes && (best < 0 || ev.defect_change < best_ev.defect_change ||
+                            (ev.defect_change == best_ev.defect_change && ev.delta < best_ev.delta))) {
+            best = neighbours[k].first;
+            best_ev = std::move(ev);
+          }
+        }
+        if (best >= 0) {
+          state.apply(shared[best], std::min(p, best), std::max(p, best), std::move(best_ev));
+          ++result.darted_small;
+          merged = true;
+          continue;
+        }
+      }
+      if (!options.recut_scraps) continue;
+      // No neighbour takes it: cut it anew with the one that gives the best shapes.
       std::vector<Recut_evaluation> recuts(neighbours.size());
       parallel_for_index(neighbours.size(), options.threads, [&](std::size_t k) {
         const int q = neighbours[k].first;

@@ -132,6 +132,14 @@ void add_options(CLI::App& app, Command_line& cl) {
   app.add_option("--darts", cl.developable.local.max_darts,
                  "Darts tried on a failing patch before it is cut (0: none)")
       ->capture_default_str();
+  app.add_option("--dissolve-scraps", cl.removal.removal.dissolve_scraps,
+                 "Share a scrap that no neighbour takes whole out among its neighbours, each "
+                 "face to the nearest, where each grown neighbour passes (true/false)")
+      ->capture_default_str();
+  app.add_option("--scrap-darts", cl.removal.removal.scrap_darts,
+                 "Darts with which a scrap no neighbour takes as it is may still be absorbed, "
+                 "before it is cut anew with one (0: none)")
+      ->capture_default_str();
   app.add_option("--shape-budget", cl.removal.removal.shape_budget,
                  "Seam removal refuses a merge that adds more than this share of the surface's "
                  "area to the pieces' shape defect (area x (1 - solidity / outline ratio)); "
@@ -475,6 +483,8 @@ int run(Command_line& cl) {
     if (!removal) final_options.small_piece_faces = 0;  // local seams' pieces as they are, sewable
     final_options.threads = cl.structural.threads;
     if (removal) final_options.min_piece_width = cl.removal.removal.min_piece_width;
+    final_options.scrap_darts = cl.removal.removal.scrap_darts;
+    final_options.dissolve_scraps = cl.removal.removal.dissolve_scraps;
     finalized = plushseg::finalize_flattening(prepared, seams, pieces, cl.developable, final_options);
     patches = pieces.size();
   }

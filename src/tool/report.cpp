@@ -129,6 +129,8 @@ Json seam_removal_json(const Seam_removal_result& r, std::size_t pieces_before,
   j["removed_segments"] = r.removed_segments;
   j["absorbed_small_pieces"] = r.absorbed_small;
   j["recut_small_pieces"] = r.recut_small;
+  j["darted_small_pieces"] = r.darted_small;
+  j["dissolved_small_pieces"] = r.dissolved_small;
   j["reshaped_pairs"] = r.reshaped_pairs;
   j["tests"] = r.tests;
   j["rejected_by_bound"] = r.rejected_early;
@@ -224,6 +226,8 @@ Json final_flattening_json(const Final_flattening_result& r, const Pattern_check
   j["kept_pieces"] = r.kept_pieces;
   j["absorbed_small_pieces"] = r.absorbed_small;
   j["recut_small_pieces"] = r.recut_small;
+  j["darted_small_pieces"] = r.darted_small;
+  j["dissolved_small_pieces"] = r.dissolved_small;
   // Checked on the layouts written, every run.
   j["checks"] = {{"flipped_faces", check.flipped_faces},
                  {"self_overlapping_pieces", check.self_overlapping_pieces},
