@@ -662,8 +662,8 @@ class Removal_state {
   /// across hard seams), so new seams run between the neighbours inside p. Where a scrap sits
   /// on a cone point (a horn's tip, a claw), no neighbour can take all of it, but each can take
   /// its side and the point stays on a seam. Every neighbour that grows is tested (warm from
-  /// its layout and p's, then cold); one that fails gives its share to the others, until at
-  /// least two remain. Thread-safe as evaluate() is, but holds the shared lock throughout.
+  /// its layout and p's, then cold); where one fails, its share goes to the others
+  /// once (at least two left). Thread-safe as evaluate() is, but holds the shared lock throughout.
   Dissolve_evaluation dissolve(int p) const {
     Dissolve_evaluation out;
     std::shared_lock<std::shared_mutex> lock(mutex_);
@@ -710,7 +710,8 @@ class Removal_state {
     neighbours.erase(std::unique(neighbours.begin(), neighbours.end()), neighbours.end());
     if (neighbours.size() < 2) return out;
     std::vector<char> allowed(neighbours.size(), 1);
-    for (;;) {
+    // Two rounds: further ones passed once over nine toys, for a twentieth of the tests.
+    for (int round = 0; round < 2; ++round) {
       std::size_t left = 0;
       for (char x : allowed) left += x;
       if (left < 2) return out;
@@ -806,6 +807,7 @@ class Removal_state {
       out.passes = true;
       return out;
     }
+    return out;
   }
 
   /// Applies a passing dissolve() of p: its faces go to the neighbours that grow, with their
