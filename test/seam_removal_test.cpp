@@ -694,8 +694,9 @@ TEST(SeamRemoval, AScrapOnAConePointIsAbsorbedWithADart) {
     options.small_piece_area = 0.03;  // the scrap is about 1 % of the surface
     options.scrap_darts = darts;
     options.recut_scraps = false;
-    Removal_state<Arap_tester> state(cone.mesh, cone.seams, cone.seam_vertices, hard, weights, cone.pieces,
-                                     Arap_tester{}, options);
+    const Arap_tester tester;  // the state holds it by reference
+    Removal_state<Arap_tester> state(cone.mesh, cone.seams, cone.seam_vertices, hard, weights, cone.pieces, tester,
+                                     options);
     EXPECT_FALSE(state.evaluate(cone.shared(0, 1), 0, 1, true).passes);
     Seam_removal_result result;
     internal::absorb_small_pieces(state, Mean_unnaturalness{}, options, result);

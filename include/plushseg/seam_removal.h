@@ -477,15 +477,23 @@ class Removal_state {
   /// them), which fails the test, cut in two across its layout (internal::peel_patch(), with
   /// `local`), the part that the cut leaves untested tested too. It passes when both parts pass
   /// and each has at least small_piece_faces faces, small_piece_area of the surface and
-  /// min_piece_width. Thread-safe as evaluate() is, but holds the shared lock throughout.
-  Recut_evaluation recut(std::vector<Edge_index> edges, int a, int b, const Local_seam_options& local) const {
+  /// min_piece_width; a union too small for two such parts is not tested. `whole`, when it is
+  /// the union's failed test from a cold start (Removal_evaluation::cold_failure), spares that
+  /// test. Thread-safe as evaluate() is, but holds the shared lock throughout.
+  Recut_evaluation recut(std::vector<Edge_index> edges, int a, int b, const Local_seam_options& local,
+                         Developability_result whole = {}) const {
     Recut_evaluation out;
     std::sort(edges.begin(), edges.end());
     std::shared_lock<std::shared_mutex> lock(mutex_);
+    if (pieces_[a].faces.size() + pieces_[b].faces.size() < 2 * options_.small_piece_faces ||
+        pieces_[a].area + pieces_[b].area < 2 * options_.small_piece_area * total_area_)
+      return out;
     const Patch_view view = view_without(edges, faces_of(a, b));
     if (!view.is_disc()) return out;
-    Developability_result whole = tester_(view, options_.test);
-    ++out.tests;
+    if (whole.passes || whole.uv.size() != view.number_of_wedges()) {
+      whole = tester_(view, options_.test);
+      ++out.tests;
+    }
     if (whole.passes || whole.uv.size() != view.number_of_wedges()) return out;
     const internal::Seam_edge_overlay<> without{seams_, &edges};
     internal::Tested_split split = internal::peel_patch(mesh_, without, view, whole.uv, tester_, local);
@@ -1303,12 +1311,13 @@ void absorb_small_pieces(State& state, const Importance& importance,
       local.threads = 1;
       if (options.scrap_darts > 0) {
         // No neighbour takes it as it is: perhaps one does with a dart or two.
-        local.max_darts = options.scrap_darts;
+        Local_seam_options darting = local;
+        darting.max_darts = options.scrap_darts;
         std::vector<Removal_evaluation> darted(neighbours.size());
         parallel_for_index(neighbours.size(), options.threads, [&](std::size_t k) {
           const int q = neighbours[k].first;
-          darted[k] = state.evaluate_with_darts(*neighbours[k].second, std::min(p, q), std::max(p, q), local,
-                                                std::move(evaluations[k].cold_failure));
+          darted[k] = state.evaluate_with_darts(*neighbours[k].second, std::min(p, q), std::max(p, q), darting,
+                                                evaluations[k].cold_failure);
         });
         for (std::size_t k = 0; k < neighbours.size(); ++k) {
           Removal_evaluation& ev = darted[k];
@@ -1331,7 +1340,7 @@ void absorb_small_pieces(State& state, const Importance& importance,
       std::vector<Recut_evaluation> recuts(neighbours.size());
       parallel_for_index(neighbours.size(), options.threads, [&](std::size_t k) {
         const int q = neighbours[k].first;
-        recuts[k] = state.recut(*neighbours[k].second, p, q, local);
+        recuts[k] = state.recut(*neighbours[k].second, p, q, local, std::move(evaluations[k].cold_failure));
       });
       std::size_t chosen = neighbours.size();
       auto better = [&](const Recut_evaluation& x, const Recut_evaluation& y) {
