@@ -112,12 +112,14 @@ struct Seam_removal_options {
   bool recut_scraps = true;
   /// A scrap that no neighbour can absorb as it is may be absorbed with darts: the union,
   /// which fails, slit from its outline into the cone points the merge put inside it
-  /// (internal::dart_patch()), up to this many darts (0: none). Tried before recut_scraps, as
-  /// it leaves one piece fewer.
+  /// (internal::dart_patch()), up to this many darts (0: none). Tried after dissolve_scraps and
+  /// before recut_scraps, as it leaves one piece fewer. Measured with the whole pipeline
+  /// (pieces, triceratops / dino / cow): 0 darts 73 / 89 / 71, 1: 76 / 89 / 69, 2: 68 / 84 / 66.
   std::size_t scrap_darts = 2;
   /// A scrap that no neighbour can absorb as it is may be shared out among its neighbours,
   /// each face to the nearest (Removal_state::dissolve()), where each grown neighbour passes.
-  /// Tried first of these three.
+  /// Tried first of the three. Measured so (without darts): 78 / 91 / 72 pieces without, 73 /
+  /// 89 / 71 with it.
   bool dissolve_scraps = true;
   /// Rounds in which neighbours are divided anew where that leaves better shapes, after the
   /// strategy and before the scraps are absorbed (internal::reshape_neighbour_pairs(),
@@ -191,7 +193,8 @@ struct Removal_evaluation {
   double defect_change = 0;  ///< what the merge adds to the pieces' total shape defect
   std::vector<Edge_index> darts;  ///< sorted: seams the merge adds (evaluate_with_darts())
   std::size_t dart_tests = 0;     ///< flattenings evaluate_with_darts() ran
-  /// With a cold retry that failed: its result, from which darts start (evaluate_with_darts()).
+  /// With a cold retry that failed: its result, from which darts and recuts start
+  /// (evaluate_with_darts(), recut()).
   Developability_result cold_failure;
   Flattened_patch piece;  // filled when it passes
 };
