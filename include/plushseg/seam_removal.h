@@ -826,22 +826,8 @@ class Removal_state {
   void apply(int p, Dissolve_evaluation&& ev) {
     std::unique_lock<std::shared_mutex> lock(mutex_);
     ++applied_;
-    for (const auto* list : {&ev.removed, &ev.added})
-      for (Edge_index e : *list)
-        for (int k = 0; k < 2; ++k) touched_at_[mesh_.vertex(e, k)] = applied_;
-    for (Edge_index e : ev.removed) set_seam(mesh_, seams_, seam_vertices_, e, false);
-    for (Edge_index e : ev.added) set_seam(mesh_, seams_, seam_vertices_, e, true);
-    seam_edges_.clear();
-    for (Edge_index e : mesh_.edges())
-      if (seams_[e]) seam_edges_.push_back(e);
-    for (std::size_t k = 0; k < ev.grown.size(); ++k) {
-      const int q = ev.grown[k];
-      for (Face_index f : ev.pieces[k].faces) face_piece_[f] = q;
-      pieces_[q] = std::move(ev.pieces[k]);
-      shape_[q] = ev.shapes[k];
-      perimeter_[q] = perimeter_of(pieces_[q]);
-      ++version_[q];
-    }
+    change_seams(ev.removed, ev.added);
+    for (std::size_t k = 0; k < ev.grown.size(); ++k) place_piece(ev.grown[k], std::move(ev.pieces[k]), ev.shapes[k]);
     pieces_[p] = Flattened_patch();
     alive_[p] = 0;
     for (auto& list : failures_of_piece_) list.clear();
@@ -852,24 +838,9 @@ class Removal_state {
   void apply(int a, int b, Recut_evaluation&& ev) {
     std::unique_lock<std::shared_mutex> lock(mutex_);
     ++applied_;
-    for (const auto* list : {&ev.removed, &ev.cut})
-      for (Edge_index e : *list)
-        for (int k = 0; k < 2; ++k) touched_at_[mesh_.vertex(e, k)] = applied_;
-    // The cut may run along a removed seam: remove first, then cut.
-    for (Edge_index e : ev.removed) set_seam(mesh_, seams_, seam_vertices_, e, false);
-    for (Edge_index e : ev.cut) set_seam(mesh_, seams_, seam_vertices_, e, true);
-    seam_edges_.clear();
-    for (Edge_index e : mesh_.edges())
-      if (seams_[e]) seam_edges_.push_back(e);
+    change_seams(ev.removed, ev.cut);
     const int ids[2] = {std::min(a, b), std::max(a, b)};
-    for (int k = 0; k < 2; ++k) {
-      const int id = ids[k];
-      for (Face_index f : ev.parts[k].faces) face_piece_[f] = id;
-      pieces_[id] = std::move(ev.parts[k]);
-      shape_[id] = ev.shapes[k];
-      perimeter_[id] = perimeter_of(pieces_[id]);
-      ++version_[id];
-    }
+    for (int k = 0; k < 2; ++k) place_piece(ids[k], std::move(ev.parts[k]), ev.shapes[k]);
     // A failure learnt proves something only while pieces grow: these two have shrunk.
     for (auto& list : failures_of_piece_) list.clear();
   }
@@ -1024,6 +995,27 @@ class Removal_state {
     alive_.push_back(1);
     version_.push_back(0);
     failures_of_piece_.emplace_back();
+  }
+  // The seams `removed` go and `added` come (in that order: a new cut may run along a removed
+  // seam), and every vertex on them is marked touched by the change being applied. Under the
+  // unique lock.
+  void change_seams(const std::vector<Edge_index>& removed, const std::vector<Edge_index>& added) {
+    for (const auto* list : {&removed, &added})
+      for (Edge_index e : *list)
+        for (int k = 0; k < 2; ++k) touched_at_[mesh_.vertex(e, k)] = applied_;
+    for (Edge_index e : removed) set_seam(mesh_, seams_, seam_vertices_, e, false);
+    for (Edge_index e : added) set_seam(mesh_, seams_, seam_vertices_, e, true);
+    seam_edges_.clear();
+    for (Edge_index e : mesh_.edges())
+      if (seams_[e]) seam_edges_.push_back(e);
+  }
+  // Piece `id` becomes `piece`, of shape `shape`. Under the unique lock.
+  void place_piece(int id, Flattened_patch&& piece, const Piece_shape& shape) {
+    for (Face_index f : piece.faces) face_piece_[f] = id;
+    pieces_[id] = std::move(piece);
+    shape_[id] = shape;
+    perimeter_[id] = perimeter_of(pieces_[id]);
+    ++version_[id];
   }
   // Fills a passing `out` from two parts that passed with `cut` in place of `removed` (both
   // sorted), when neither is a scrap (small_piece_faces, small_piece_area, min_piece_width).
