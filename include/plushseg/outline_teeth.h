@@ -19,6 +19,7 @@
 #pragma once
 
 #include <plushseg/developability.h>
+#include <plushseg/internal/layout_reuse.h>
 #include <plushseg/internal/seam_overlay.h>
 #include <plushseg/local_seams.h>
 #include <plushseg/patch_view.h>
@@ -82,30 +83,13 @@ Outline_teeth_result move_outline_teeth(const Surface_mesh& mesh, Seam_edge_map 
     const Halfedge_index o = mesh.opposite(h);
     return mesh.is_border(o) ? -1 : piece_of[mesh.face(o).idx()];
   };
-  // The layout `from` gives the faces of `view`, measured; false unless it passes and keeps
-  // the seams' lengths.
+  internal::Layout_reuse_options reuse;
+  reuse.test = options.test;
+  reuse.max_run_error = options.max_run_error;
+  reuse.length_weight = options.length_weight;
+  reuse.relax_iterations = options.relax_iterations;
   auto laid_out = [&](const Patch_view& view, const Flattened_patch& from, Developability_result& test) {
-    if (!view.is_disc()) return false;
-    test.uv = internal::joined_layout(view, from, nullptr);
-    test.tester = from.tester;
-    const Patch_geometry g(view);
-    measure_flattening(view, g, options.test, test);
-    const Patch_view before(mesh, seams, seam_vertices, from.faces);
-    const double allowed = std::max(options.max_run_error, worst_run_error(boundary_run_targets(before), from.uv));
-    const std::vector<Run_target> runs = boundary_run_targets(view);
-    if (test.passes && worst_run_error(runs, test.uv) <= allowed) return true;
-    if (options.relax_iterations == 0 || test.delta > 2 * options.test.threshold) return false;
-    Arap_options arap;
-    arap.iterations = options.relax_iterations;
-    arap.tolerance = 1e-9;
-    const Flattening_monitor reached = [&](const std::vector<Eigen::Vector2d>& uv, std::size_t iteration) {
-      return iteration > 0 && worst_run_error(runs, uv) <= allowed;
-    };
-    Flattening relaxed = flatten_arap(view, g, test.uv, arap, reached, {}, options.length_weight, runs);
-    if (!relaxed.ok) return false;
-    test.uv = std::move(relaxed.uv);
-    measure_flattening(view, g, options.test, test);
-    return test.passes && worst_run_error(runs, test.uv) <= allowed;
+    return internal::reuse_layout(mesh, seams, seam_vertices, view, from, reuse, test);
   };
   for (std::size_t sweep = 0; sweep < options.max_sweeps; ++sweep) {
     std::size_t moved = 0;

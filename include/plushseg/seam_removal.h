@@ -597,14 +597,10 @@ class Removal_state {
     const std::size_t n = loop.size();
     std::vector<int> wedge(n);
     std::vector<Eigen::Vector2d> at(n);
-    std::vector<double> along(n + 1, 0.0);  // arc length of the outline on the joined layout
     std::vector<std::size_t> corners;
     for (std::size_t i = 0; i < n; ++i) {
       wedge[i] = view.wedge_at_source(loop[i]);
       at[i] = layout[static_cast<std::size_t>(wedge[i])];
-    }
-    for (std::size_t i = 0; i < n; ++i) {
-      along[i + 1] = along[i] + (at[(i + 1) % n] - at[i]).norm();
       const Vertex_index v = mesh_.source(loop[i]);
       int degree = 0;
       bool on_removed = false;
@@ -616,24 +612,7 @@ class Removal_state {
       if (degree >= 3 || on_removed) corners.push_back(i);
     }
     // A chord from corner i to corner j (i < j) cuts the outline into the arcs i..j and j..i.
-    auto arc_shape = [&](std::size_t from, std::size_t to) {  // the arc from `from` to `to`, closed
-      Piece_shape shape;
-      std::vector<Eigen::Vector2d> points;
-      for (std::size_t k = from;; k = (k + 1) % n) {
-        points.push_back(at[k]);
-        if (k == to) break;
-      }
-      double twice = 0;
-      for (std::size_t k = 0; k < points.size(); ++k) {
-        const Eigen::Vector2d &p = points[k], &q = points[(k + 1) % points.size()];
-        twice += p.x() * q.y() - p.y() * q.x();
-      }
-      shape.area = std::abs(twice) / 2;
-      const double arc = to >= from ? along[to] - along[from] : along[n] - along[from] + along[to];
-      shape.outline = arc + (at[to] - at[from]).norm();
-      internal::measure_hull(shape, points);
-      return shape;
-    };
+    const internal::Outline_arcs arcs(at);
     struct Chord {
       double defect;
       std::size_t from, to;
@@ -645,7 +624,7 @@ class Removal_state {
         const std::size_t i = corners[x], j = corners[y];
         if (j == i + 1 || (i == 0 && j == n - 1)) continue;  // along the outline
         if ((at[j] - at[i]).norm() > removed_length) continue;
-        const Piece_shape first = arc_shape(i, j), second = arc_shape(j, i);
+        const Piece_shape first = arcs.shape(i, j), second = arcs.shape(j, i);
         const double total = first.area + second.area;
         if (!(total > 0) || std::min(first.area, second.area) < least_part * total) continue;
         const double predicted = area_3d / total *

@@ -241,6 +241,46 @@ inline Piece_shape part_shape(const Patch_view& view, const std::vector<Eigen::V
   return shape;
 }
 
+// A closed outline on a layout, cut by chords between its points: the shape of the polygon
+// that the arc from one point to another, closed by the chord back, encloses (area, outline
+// and hull; the outline counts the chord). Reshaping and splitting score chords with it.
+struct Outline_arcs {
+  std::vector<Eigen::Vector2d> at;  ///< the outline's points, in order
+  std::vector<double> along;        ///< arc length to each point (and, last, the whole outline)
+
+  explicit Outline_arcs(std::vector<Eigen::Vector2d> points) : at(std::move(points)), along(at.size() + 1, 0.0) {
+    const std::size_t n = at.size();
+    for (std::size_t i = 0; i < n; ++i) along[i + 1] = along[i] + (at[(i + 1) % n] - at[i]).norm();
+  }
+  std::size_t size() const { return at.size(); }
+  // The outline's length from `from` forwards to `to`.
+  double arc_length(std::size_t from, std::size_t to) const {
+    return to >= from ? along[to] - along[from] : along[at.size()] - along[from] + along[to];
+  }
+  // Twice the signed area of the polygon from `from` forwards to `to`, closed.
+  double twice_signed_area(std::size_t from, std::size_t to) const {
+    double twice = 0;
+    const std::size_t n = at.size();
+    for (std::size_t k = from; k != to; k = (k + 1) % n) {
+      const Eigen::Vector2d &p = at[k], &q = at[(k + 1) % n];
+      twice += p.x() * q.y() - p.y() * q.x();
+    }
+    return twice + at[to].x() * at[from].y() - at[to].y() * at[from].x();
+  }
+  Piece_shape shape(std::size_t from, std::size_t to) const {
+    Piece_shape shape;
+    std::vector<Eigen::Vector2d> points;
+    for (std::size_t k = from;; k = (k + 1) % at.size()) {
+      points.push_back(at[k]);
+      if (k == to) break;
+    }
+    shape.area = std::abs(twice_signed_area(from, to)) / 2;
+    shape.outline = arc_length(from, to) + (at[to] - at[from]).norm();
+    measure_hull(shape, points);
+    return shape;
+  }
+};
+
 // A patch's layout seen as a plane figure: per face its centroid and (unsigned) area, the
 // total, the direction of the major axis of the faces' centroids (area-weighted), and the
 // mean length of an interior edge.
