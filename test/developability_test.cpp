@@ -576,6 +576,49 @@ TEST(SeamStraightening, SameForAnyThreadCount) {
   EXPECT_EQ(differ, 0u);
 }
 
+// The elephant's pieces after removal and straightening, cut at their necks and finished:
+// more compact pieces, still a partition of discs that pass h with seams whose sides agree.
+TEST(PieceSplitting, TheElephantsPiecesGetCompactAndStayValid) {
+  Prepared_mesh prepared = load_mesh(test::data_path("elephant.off"));
+  Structural_seams structural = generate_structural_seams(prepared);
+  const Developable_patch_options options;
+  Local_seam_result developable = generate_developable_patches(prepared, structural, options);
+  std::vector<Flattened_patch> pieces =
+      remove_unneeded_seams(prepared, structural, std::move(developable), options).pieces;
+  straighten_piece_seams(prepared, structural, pieces, options);
+  Surface_mesh& mesh = prepared.mesh;
+  const auto seams = mesh.property_map<Edge_index, bool>("e:seam").first;
+  const auto seam_vertices = mesh.property_map<Vertex_index, bool>("v:seam").first;
+  const auto hard = mesh.property_map<Edge_index, bool>("e:hard_seam").first;
+  std::vector<Edge_index> hard_edges;
+  for (Edge_index e : mesh.edges())
+    if (hard[e]) hard_edges.push_back(e);
+  const Pattern_check before = check_patterns(mesh, seams, seam_vertices, pieces);
+  const std::size_t count = pieces.size();
+  const Piece_splitting_result r = split_branching_pieces(prepared, structural, pieces, options);
+  EXPECT_GT(r.tried, 0u);
+  EXPECT_GT(r.split + r.exchanged, 0u);
+  EXPECT_EQ(pieces.size(), count + r.split);
+  for (Edge_index e : hard_edges) EXPECT_TRUE(seams[e]);
+  const Pattern_check after = check_patterns(mesh, seams, seam_vertices, pieces);
+  EXPECT_GT(after.shape.solidity_mean, before.shape.solidity_mean);
+  EXPECT_LT(after.shape.outline_ratio_mean, before.shape.outline_ratio_mean);
+  EXPECT_EQ(after.flipped_faces, 0u);
+  EXPECT_EQ(after.self_overlapping_pieces, 0u);
+  EXPECT_LE(after.worst_delta, options.local.test.threshold);
+  std::vector<int> owner(mesh.number_of_faces(), 0);
+  for (const Flattened_patch& p : pieces) {
+    EXPECT_TRUE(Patch_view(mesh, seams, seam_vertices, p.faces).is_disc());
+    for (Face_index f : p.faces) ++owner[f];
+  }
+  for (int n : owner) EXPECT_EQ(n, 1);
+  finalize_flattening(prepared, structural, pieces, options);
+  const Pattern_check finished = check_patterns(mesh, seams, seam_vertices, pieces);
+  EXPECT_LT(finished.worst_seam_mismatch, 0.005);
+  EXPECT_LE(finished.worst_delta, options.local.test.threshold);
+  EXPECT_EQ(finished.flipped_faces + finished.self_overlapping_pieces, 0u);
+}
+
 namespace {
 
 // Triceratops through seam removal, then straightened with `objective` (and its outline teeth

@@ -3,6 +3,7 @@
 
 #include <plushseg/final_flattening.h>
 #include <plushseg/outline_teeth.h>
+#include <plushseg/piece_splitting.h>
 #include <plushseg/pipeline.h>
 #include <plushseg/seam_removal.h>
 
@@ -817,6 +818,112 @@ TEST(OutlineTeeth, ATriangleStickingIntoItsNeighbourMovesAcross) {
       measure_flattening(view, Patch_geometry(view), {}, measured);
       EXPECT_TRUE(measured.passes);
       EXPECT_NEAR(p.area, 0.5 + (hard_tooth ? (p.faces.front() == Face_index(0) ? 1.0 : -1.0) / 128 : 0.0), 1e-12);
+    }
+  }
+}
+
+// Unit cells (i, j) of a width × height grid in the plane, two triangles each, where
+// label_of(i, j) ≥ 0: the label of both; cut into pieces by label.
+struct Cell_pieces : Labelled_pieces {
+  Cell_pieces(int width, int height, int count, const std::function<int(int, int)>& label_of) {
+    std::map<std::pair<int, int>, Vertex_index> v;
+    auto at = [&](int i, int j) {
+      auto [it, added] = v.try_emplace({i, j});
+      if (added) it->second = mesh.add_vertex(Point_3(i, j, 0));
+      return it->second;
+    };
+    for (int j = 0; j < height; ++j)
+      for (int i = 0; i < width; ++i) {
+        const int l = label_of(i, j);
+        if (l < 0) continue;
+        mesh.add_face(at(i, j), at(i + 1, j), at(i + 1, j + 1));
+        mesh.add_face(at(i, j), at(i + 1, j + 1), at(i, j + 1));
+        label.push_back(l);
+        label.push_back(l);
+      }
+    cut(count);
+  }
+  // The seam edges, and whether each runs along x = `x`.
+  std::vector<Edge_index> seam_edges() const {
+    std::vector<Edge_index> out;
+    for (Edge_index e : mesh.edges())
+      if (seams[e]) out.push_back(e);
+    return out;
+  }
+  bool along_x(Edge_index e, double x) const {
+    return mesh.point(mesh.vertex(e, 0)).x() == x && mesh.point(mesh.vertex(e, 1)).x() == x;
+  }
+};
+
+TEST(PieceSplitting, ADumbbellIsCutAtItsNeck) {
+  // Two 8 × 8 lobes joined by a neck 8 long and 2 wide: solidity 144 / 192, one piece.
+  Cell_pieces dumbbell(24, 8, 1, [](int i, int j) { return i < 8 || i >= 16 || (j >= 3 && j < 5) ? 0 : -1; });
+  const auto hard = dumbbell.mesh.add_property_map<Edge_index, bool>("e:hard_seam", false).first;
+  ASSERT_EQ(dumbbell.pieces.size(), 1u);
+  EXPECT_TRUE(dumbbell.seam_edges().empty());
+  std::vector<Flattened_patch> pieces = dumbbell.pieces;
+  const Piece_splitting_result result =
+      split_pieces_at_necks(dumbbell.mesh, dumbbell.seams, dumbbell.seam_vertices, hard, pieces, Arap_tester{});
+  // The cut runs across the neck where it meets a lobe, and the lobe comes off whole; the
+  // rest (quality 0.69) is cut again where the neck meets the other lobe: two 8 × 8 lobes and
+  // the 8 × 2 neck, all rectangles. No neighbour: no exchange.
+  EXPECT_EQ(result.split, 2u);
+  EXPECT_EQ(result.exchanged, 0u);
+  EXPECT_EQ(result.tried, 2u);
+  ASSERT_EQ(pieces.size(), 3u);
+  const std::vector<Edge_index> cut = dumbbell.seam_edges();
+  ASSERT_EQ(cut.size(), 4u);
+  for (Edge_index e : cut) EXPECT_TRUE(dumbbell.along_x(e, 8) || dumbbell.along_x(e, 16));
+  EXPECT_NEAR(result.seam_length_added, 4, 1e-12);
+  std::multiset<std::size_t> sizes;
+  for (const Flattened_patch& p : pieces) {
+    EXPECT_TRUE(dumbbell.laid_out_within(p, {}));
+    sizes.insert(p.faces.size());
+  }
+  EXPECT_EQ(sizes, (std::multiset<std::size_t>{32, 128, 128}));
+
+  // Convex pieces are left alone.
+  std::vector<Flattened_patch> again = pieces;
+  const Piece_splitting_result second =
+      split_pieces_at_necks(dumbbell.mesh, dumbbell.seams, dumbbell.seam_vertices, hard, again, Arap_tester{});
+  EXPECT_EQ(second.tried, 0u);
+  EXPECT_EQ(again.size(), 3u);
+}
+
+TEST(PieceSplitting, AnArmRoundANeighbourGoesToIt) {
+  // A 16 × 8 grid: piece 0 an L, the right half and an arm one cell high along the top of the
+  // left half; piece 1 the rest of the left half, under the arm.
+  const auto label = [](int i, int j) { return i >= 8 || j == 7 ? 0 : 1; };
+  for (const bool hard_seam : {false, true}) {
+    SCOPED_TRACE(hard_seam);
+    Cell_pieces grid(16, 8, 2, label);
+    const auto hard = grid.mesh.add_property_map<Edge_index, bool>("e:hard_seam", false).first;
+    if (hard_seam)
+      for (Edge_index e : grid.shared(0, 1)) hard[e] = true;
+    std::vector<Flattened_patch> pieces = grid.pieces;
+    Piece_splitting_options options;
+    if (hard_seam) options.min_gain = 1;  // no cut on its own
+    const Piece_splitting_result result =
+        split_pieces_at_necks(grid.mesh, grid.seams, grid.seam_vertices, hard, pieces, Arap_tester{}, options);
+    ASSERT_EQ(pieces.size(), 2u);
+    if (hard_seam) {  // the arm may not cross the hard seam to the piece under it
+      EXPECT_EQ(result.split + result.exchanged, 0u);
+      EXPECT_EQ(std::max(pieces[0].faces.size(), pieces[1].faces.size()), 144u);
+      continue;
+    }
+    // The two halves, each an 8 × 8 square, sewn along x = 8.
+    EXPECT_EQ(result.exchanged, 1u);
+    EXPECT_EQ(result.split, 0u);
+    EXPECT_GE(result.tests, 1u);
+    // The cut across the arm's root (1) in, the seam under the arm (8) out: 15 → 8.
+    EXPECT_NEAR(result.seam_length_added, -7, 1e-12);
+    const std::vector<Edge_index> seam = grid.seam_edges();
+    EXPECT_EQ(seam.size(), 8u);
+    for (Edge_index e : seam) EXPECT_TRUE(grid.along_x(e, 8));
+    for (const Flattened_patch& p : pieces) {
+      EXPECT_EQ(p.faces.size(), 128u);
+      EXPECT_NEAR(p.area, 64, 1e-9);
+      EXPECT_TRUE(grid.laid_out_within(p, {}));
     }
   }
 }

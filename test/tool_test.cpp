@@ -270,6 +270,10 @@ TEST(Tool, FullRunWritesATrueSizeSewingSheet) {
   EXPECT_EQ(report["final_flattening"]["checks"]["flipped_faces"], 0);
   EXPECT_EQ(report["final_flattening"]["checks"]["self_overlapping_pieces"], 0);
   EXPECT_LT(report["final_flattening"]["checks"]["worst_seam_mismatch"].get<double>(), 0.005);
+  const auto& necks = report["neck_splitting"];
+  // Each cut is made while a piece is tried.
+  EXPECT_LE(necks["cuts"].get<int>() + necks["parts_given_to_a_neighbour"].get<int>(), necks["pieces_tried"].get<int>());
+  for (const char* key : {"chords_traced", "tests", "seam_length_added"}) EXPECT_TRUE(necks.contains(key)) << key;
 
   // --size: the input's largest extent becomes 300 mm, and the pieces' areas add up to the
   // model's surface at that scale.

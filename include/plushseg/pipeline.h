@@ -27,6 +27,7 @@
 #include <plushseg/outline_teeth.h>
 #include <plushseg/internal/cheapest_path.h>
 #include <plushseg/patches.h>
+#include <plushseg/piece_splitting.h>
 #include <plushseg/progress.h>
 #include <plushseg/sdf_seams.h>
 #include <plushseg/simplification.h>
@@ -245,6 +246,15 @@ PLUSHSEG_DECL Seam_straightening_result straighten_piece_seams(Prepared_mesh& pr
                                                         Seam_straightening_options options = {},
                                                         Outline_teeth_options teeth = {},
                                                         Outline_teeth_result* teeth_result = nullptr);
+
+/// Stage 9d after straighten_piece_seams(): branching pieces cut at their necks where both
+/// parts keep the piece's layout, the part cut off given to a neighbour where their union
+/// passes (see piece_splitting.h), with the same tester and threshold. Updates "e:seam",
+/// "v:seam" and "f:patch"; hard seams stay.
+PLUSHSEG_DECL Piece_splitting_result split_branching_pieces(Prepared_mesh& prepared, Structural_seams& structural,
+                                                         std::vector<Flattened_patch>& pieces,
+                                                         const Developable_patch_options& patch_options,
+                                                         Piece_splitting_options options = {});
 
 /// Stage 10 after remove_unneeded_seams(): pieces relaxed, both sides of every seam brought to
 /// one length (splitting pieces that cannot follow, see finalize_pieces(), then merging the

@@ -66,6 +66,8 @@ struct Command_line {
   std::string tester = "arap";
   std::string measure = "absolute";
   plushseg::Seam_removal_pipeline_options removal;
+  plushseg::Piece_splitting_options splitting;
+  bool split_necks = true;
   std::string strategy = "compact";
   std::string split = "straight";
   std::string peel = "across";
@@ -139,6 +141,17 @@ void add_options(CLI::App& app, Command_line& cl) {
   app.add_option("--scrap-darts", cl.removal.removal.scrap_darts,
                  "Darts with which a scrap no neighbour takes as it is may still be absorbed, "
                  "before it is cut anew with one (0: none)")
+      ->capture_default_str();
+  app.add_option("--split-necks", cl.split_necks,
+                 "After seam removal, cut a branching piece at its neck where both parts keep "
+                 "its layout and the shapes gain, the part cut off given to a neighbour where "
+                 "their union passes (true/false)")
+      ->capture_default_str();
+  app.add_option("--neck-gain", cl.splitting.min_gain,
+                 "A neck whose part cut off no neighbour takes is cut on its own (a piece more) "
+                 "when that lowers the piece's shape defect by at least this share of the "
+                 "surface's area")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app.add_option("--shape-budget", cl.removal.removal.shape_budget,
                  "Seam removal refuses a merge that adds more than this share of the surface's "
@@ -407,6 +420,7 @@ int run(Command_line& cl) {
   plushseg::Seam_removal_result removed;
   plushseg::Seam_straightening_result straightened;
   plushseg::Outline_teeth_result teeth;
+  plushseg::Piece_splitting_result necks;
   plushseg::Final_flattening_result finalized;
   if (local) {
     cl.developable.tester = cl.tester == "arap" ? plushseg::Tester_kind::arap : plushseg::Tester_kind::lpfb;
@@ -478,6 +492,12 @@ int run(Command_line& cl) {
       straightening.threads = cl.structural.threads;
       straightened =
           plushseg::straighten_piece_seams(prepared, seams, pieces, cl.developable, straightening, {}, &teeth);
+      if (cl.split_necks) {
+        cl.splitting.small_piece_faces = cl.removal.removal.small_piece_faces;
+        cl.splitting.small_piece_area = cl.removal.removal.small_piece_area;
+        cl.splitting.min_piece_width = cl.removal.removal.min_piece_width;
+        necks = plushseg::split_branching_pieces(prepared, seams, pieces, cl.developable, cl.splitting);
+      }
     }
     plushseg::Final_flattening_options final_options;
     if (!removal) final_options.small_piece_faces = 0;  // local seams' pieces as they are, sewable
@@ -571,6 +591,7 @@ int run(Command_line& cl) {
                                                                  removed_pieces);
       report["seam_straightening"] = plushseg::tool::seam_straightening_json(straightened);
       report["outline_teeth"] = plushseg::tool::outline_teeth_json(teeth);
+      report["neck_splitting"] = plushseg::tool::piece_splitting_json(necks);
     }
     report["final_flattening"] = plushseg::tool::final_flattening_json(finalized, check);
     const plushseg::tool::Piece_units units{millimetres_per_working_unit, sheet_options.allowance};

@@ -202,6 +202,15 @@ Json outline_teeth_json(const Outline_teeth_result& r) {
               {"seam_length_after", r.seam_length_after}};
 }
 
+Json piece_splitting_json(const Piece_splitting_result& r) {
+  return Json{{"pieces_tried", r.tried},
+              {"chords_traced", r.chords_traced},
+              {"cuts", r.split},
+              {"parts_given_to_a_neighbour", r.exchanged},
+              {"tests", r.tests},
+              {"seam_length_added", r.seam_length_added}};
+}
+
 Json seam_straightening_json(const Seam_straightening_result& r) {
   Json j;
   j["segments"] = r.segments;

@@ -290,6 +290,22 @@ PLUSHSEG_DECL Seam_straightening_result straighten_piece_seams(Prepared_mesh& pr
   return result;
 }
 
+PLUSHSEG_DECL Piece_splitting_result split_branching_pieces(Prepared_mesh& prepared, Structural_seams& structural,
+                                                         std::vector<Flattened_patch>& pieces,
+                                                         const Developable_patch_options& patch_options,
+                                                         Piece_splitting_options options) {
+  Surface_mesh& mesh = prepared.mesh;
+  internal::Stage_timer timer(structural.timings);
+  const internal::Seam_maps m(mesh);
+  options.test = internal::stage_test(patch_options);
+  const Piece_splitting_result result = internal::with_tester(patch_options, [&](const auto& tester) {
+    return split_pieces_at_necks(mesh, m.seams, m.seam_vertices, m.hard, pieces, tester, options);
+  });
+  internal::label_faces_by_piece(mesh, pieces);
+  timer.lap("piece splitting");
+  return result;
+}
+
 PLUSHSEG_DECL Final_flattening_result finalize_flattening(Prepared_mesh& prepared, Structural_seams& structural,
                                                    std::vector<Flattened_patch>& pieces,
                                                    const Developable_patch_options& patch_options,
