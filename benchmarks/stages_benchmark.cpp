@@ -35,6 +35,8 @@ struct Stage_inputs {
   std::vector<Flattened_patch> removed_pieces;
   Prepared_mesh straightened;  // after seam straightening
   std::vector<Flattened_patch> straightened_pieces;
+  Prepared_mesh split;  // after piece splitting
+  std::vector<Flattened_patch> split_pieces;
   Prepared_mesh final;  // after the final flattening
   std::vector<Flattened_patch> final_pieces;
 };
@@ -57,8 +59,11 @@ const Stage_inputs& inputs(const std::string& name) {
   s.straightened = s.removed;
   s.straightened_pieces = s.removed_pieces;
   straighten_piece_seams(s.straightened, s.seams, s.straightened_pieces, test_options);
-  s.final = s.straightened;
-  s.final_pieces = s.straightened_pieces;
+  s.split = s.straightened;
+  s.split_pieces = s.straightened_pieces;
+  split_branching_pieces(s.split, s.seams, s.split_pieces, test_options);
+  s.final = s.split;
+  s.final_pieces = s.split_pieces;
   finalize_flattening(s.final, s.seams, s.final_pieces, test_options);
   return s;
 }
@@ -104,13 +109,28 @@ void seam_straightening(benchmark::State& state, const std::string& name) {
   }
 }
 
-void final_flattening(benchmark::State& state, const std::string& name) {
+void piece_splitting(benchmark::State& state, const std::string& name) {
   const Stage_inputs& in = inputs(name);
   std::size_t pieces = 0;
   for (auto _ : state) {
     state.PauseTiming();
     Prepared_mesh m = in.straightened;
     std::vector<Flattened_patch> result = in.straightened_pieces;
+    Structural_seams seams = in.seams;
+    state.ResumeTiming();
+    split_branching_pieces(m, seams, result, test_options);
+    pieces = result.size();
+  }
+  state.counters["pieces"] = static_cast<double>(pieces);
+}
+
+void final_flattening(benchmark::State& state, const std::string& name) {
+  const Stage_inputs& in = inputs(name);
+  std::size_t pieces = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    Prepared_mesh m = in.split;
+    std::vector<Flattened_patch> result = in.split_pieces;
     Structural_seams seams = in.seams;
     state.ResumeTiming();
     finalize_flattening(m, seams, result, test_options);
@@ -150,6 +170,7 @@ const bool registered = [] {
     for (Strategy_kind k : {Strategy_kind::compact, Strategy_kind::smallest, Strategy_kind::greedy})
       add(std::string("seam_removal_") + strategy_name(k), [n, k](benchmark::State& s) { seam_removal(s, n, k); });
     add("seam_straightening", [n](benchmark::State& s) { seam_straightening(s, n); });
+    add("piece_splitting", [n](benchmark::State& s) { piece_splitting(s, n); });
     add("final_flattening", [n](benchmark::State& s) { final_flattening(s, n); });
     add("pattern_output", [n](benchmark::State& s) { pattern_output(s, n); });
   }

@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 //
 // Fuzz target for the whole pipeline on tiny meshes: repair, structural seams, local seams,
-// seam removal, straightening, final flattening and the sewing sheet. The bytes are decoded
-// into a triangle soup (decode_soup below) so that mutations stay meshes; the seed corpus holds
-// closed solids, open sheets and non-manifold soups in that encoding (make_pipeline_seeds.py).
+// seam removal, straightening, piece splitting, final flattening and the sewing sheet. The
+// bytes are decoded into a triangle soup (decode_soup below) so that mutations stay meshes; the
+// seed corpus holds closed solids, open sheets and non-manifold soups in that encoding
+// (make_pipeline_seeds.py).
 //
 // The contract under test: a soup is either refused with a plushseg::Input_error, or every
 // face ends up in exactly one piece, every piece is laid out without a flipped triangle, and
@@ -62,6 +63,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::vector<plushseg::Flattened_patch> pieces =
       plushseg::remove_unneeded_seams(prepared, seams, std::move(local), test, removal).pieces;
   plushseg::straighten_piece_seams(prepared, seams, pieces, test);
+  plushseg::split_branching_pieces(prepared, seams, pieces, test);
   plushseg::finalize_flattening(prepared, seams, pieces, test);
 
   const plushseg::Surface_mesh& mesh = prepared.mesh;

@@ -13,7 +13,8 @@
 // cut off are traced,
 // scored again on the faces, and kept where both parts keep their share of the piece's layout
 // (internal::reuse_layout()): mostly no flattening is needed, as a part of a valid layout is
-// valid; where the new seam's length is off, the part is flattened anew from that layout.
+// valid; where the new seam's length is off and the cut gains enough to stand alone, the part
+// is flattened anew from that layout.
 // Neither part may be a scrap.
 //
 // A cut adds a piece. The smaller part is therefore first offered to its neighbours across its
@@ -50,8 +51,8 @@ struct Piece_splitting_options {
   /// A cut on its own (a piece more) is made when it lowers the piece's shape defect by at
   /// least this share of the surface's area. It is the price of a piece: measured with the
   /// whole pipeline over nine toys (bear, cat, cow, dino, elephant, scorpion, spot, stuffedtoy,
-  /// triceratops), pieces / mean solidity: no splitting 620 / 0.762; 0.004 666 / 0.785 (but
-  /// stuffedtoy 64 → 72 pieces); 0.005 650 / 0.780; 0.0065 632 / 0.775.
+  /// triceratops), pieces / mean solidity: no splitting 620 / 0.762; 0.004 667 / 0.785 (but
+  /// stuffedtoy 64 → 72 pieces); 0.005 650 / 0.779; 0.0065 633 / 0.773.
   double min_gain = 0.005;
   /// A cut whose smaller part goes to a neighbour (as many pieces) is made when it lowers the
   /// two pieces' shape defect by at least this share of the surface's area.
@@ -72,11 +73,12 @@ struct Piece_splitting_options {
   std::size_t small_piece_faces = 10;
   double small_piece_area = 0.005;
   double min_piece_width = 0;
-  /// The parts keep the piece's layout; see internal::Layout_reuse_options. A part whose
-  /// layout leaves the new seam off its 3D length is flattened anew, from that layout.
+  /// The parts keep the piece's layout; see internal::Layout_reuse_options. Where that
+  /// leaves the new seam off its 3D length and the cut would stand alone (min_gain), the part
+  /// is flattened anew from that layout.
   double max_run_error = 0.002;
   double length_weight = 20;
-  std::size_t relax_iterations = 60;
+  std::size_t relax_iterations = 30;
 };
 
 struct Piece_splitting_result {
@@ -177,9 +179,15 @@ Piece_splitting_result split_pieces_at_necks(const Surface_mesh& mesh, Seam_edge
   auto defect_of = [&](const Patch_view& view, const std::vector<Eigen::Vector2d>& uv, double area_3d) {
     return area_3d * (1 - shape_policy.quality(shape_policy(view, uv)));
   };
+  // The pieces' shape defects, measured when first asked for and again once a piece changes.
+  std::vector<double> known_defect(pieces.size(), -1.0);
   auto piece_defect = [&](int p) {
-    const Patch_view view(mesh, seams, seam_vertices, pieces[p].faces);
-    return defect_of(view, internal::joined_layout(view, pieces[p], nullptr), pieces[p].area);
+    double& known = known_defect[static_cast<std::size_t>(p)];
+    if (known < 0) {
+      const Patch_view view(mesh, seams, seam_vertices, pieces[p].faces);
+      known = defect_of(view, internal::joined_layout(view, pieces[p], nullptr), pieces[p].area);
+    }
+    return known;
   };
 
   // The smaller part `arm` of piece `id`, cut off along `cut`, offered to its neighbours: the
@@ -258,9 +266,10 @@ Piece_splitting_result split_pieces_at_necks(const Surface_mesh& mesh, Seam_edge
     if (!view.is_disc() || view.boundary_loops().size() != 1) continue;
     const std::vector<Eigen::Vector2d> uv = internal::joined_layout(view, pieces[id], nullptr);
     const Piece_shape shape = shape_policy(view, uv);
-    if (shape_policy.quality(shape) > options.max_quality) continue;
+    if (shape_policy.quality(shape) > options.max_quality || !(shape.area > 0)) continue;
     ++result.tried;
     const double defect = pieces[id].area * (1 - shape_policy.quality(shape));
+    known_defect[id] = defect;
 
     const internal::Layout_outline outline(view, uv);
     const internal::Outline_arcs arcs(outline.at);
@@ -314,6 +323,21 @@ Piece_splitting_result split_pieces_at_necks(const Surface_mesh& mesh, Seam_edge
       if (cut.empty() || !internal::splits_into_two_discs(view, cut, options.small_piece_faces)) continue;
       ++result.chords_traced;
       const std::vector<std::vector<int>> local_parts = internal::parts_after_cut(view, cut);
+      // The parts' shapes on the piece's layout, before any flattening: a cut that cannot gain
+      // is not made, and one that cannot stand alone has its parts flattened only where the
+      // layout serves as it is.
+      double predicted = 0, parts_2d = 0;
+      for (const std::vector<int>& part : local_parts) {
+        std::vector<char> in_part(view.number_of_faces(), 0);
+        for (int f : part) in_part[static_cast<std::size_t>(f)] = 1;
+        const Piece_shape part_shape = internal::part_shape(view, uv, in_part);
+        parts_2d += part_shape.area;
+        predicted += part_shape.area * (1 - shape_policy.quality(part_shape));
+      }
+      if (!(parts_2d > 0)) continue;
+      predicted *= pieces[id].area / parts_2d;
+      if (defect - predicted < least_exchange) continue;
+      const bool alone = defect - predicted >= least_gain;
       const std::vector<Edge_index> none;
       const internal::Seam_edge_overlay<Seam_edge_map> cut_seams{seams, &none, &cut};
       const internal::Seam_vertices_of<decltype(cut_seams)> cut_vertices{&mesh, cut_seams};
@@ -327,7 +351,7 @@ Piece_splitting_result split_pieces_at_necks(const Surface_mesh& mesh, Seam_edge
         const Patch_view part_view(mesh, cut_seams, cut_vertices, faces);
         Developability_result test;
         made = internal::reuse_layout(mesh, seams, seam_vertices, part_view, pieces[id], reuse, test);
-        if (!made && part_view.is_disc()) {
+        if (!made && alone && part_view.is_disc()) {
           // The layout keeps every face but not the new seam's length: flattened anew from it.
           if constexpr (supports_warm_start<Tester>::value)
             test = tester(part_view, options.test, internal::joined_layout(part_view, pieces[id], nullptr));
@@ -353,6 +377,7 @@ Piece_splitting_result split_pieces_at_necks(const Surface_mesh& mesh, Seam_edge
       }
       for (Face_index f : parts[body].faces) piece_of[f.idx()] = static_cast<int>(id);
       pieces[id] = std::move(parts[body]);
+      known_defect[id] = part_defect[body];
       work.push_back(id);
       if (taken.taker >= 0) {
         for (Edge_index e : taken.removed) {
@@ -362,11 +387,13 @@ Piece_splitting_result split_pieces_at_necks(const Surface_mesh& mesh, Seam_edge
         const auto q = static_cast<std::size_t>(taken.taker);
         for (Face_index f : taken.grown.faces) piece_of[f.idx()] = taken.taker;
         pieces[q] = std::move(taken.grown);
+        known_defect[q] = -1;
         work.push_back(q);
         ++result.exchanged;
       } else {
         for (Face_index f : parts[arm].faces) piece_of[f.idx()] = static_cast<int>(pieces.size());
         pieces.push_back(std::move(parts[arm]));
+        known_defect.push_back(part_defect[arm]);
         work.push_back(pieces.size() - 1);
         ++result.split;
       }
