@@ -612,11 +612,29 @@ TEST(PieceSplitting, TheElephantsPiecesGetCompactAndStayValid) {
     for (Face_index f : p.faces) ++owner[f];
   }
   for (int n : owner) EXPECT_EQ(n, 1);
-  finalize_flattening(prepared, structural, pieces, options);
+  // Finished twice: with a single round of final scrap absorption, all of whose merges are
+  // undone because one of them cannot follow its seams, and with the default rounds, which
+  // leave that scrap alone and keep the other merges.
+  Prepared_mesh prepared_once = prepared;
+  Structural_seams structural_once = structural;
+  std::vector<Flattened_patch> pieces_once = pieces;
+  Final_flattening_options once;
+  once.max_absorption_rounds = 1;
+  const Final_flattening_result one_round = finalize_flattening(prepared_once, structural_once, pieces_once, options, once);
+  const Final_flattening_result rounds = finalize_flattening(prepared, structural, pieces, options);
+  EXPECT_EQ(one_round.absorbed_small + one_round.dissolved_small + one_round.darted_small, 0u);
+  EXPECT_GT(rounds.absorbed_small + rounds.dissolved_small + rounds.darted_small, 0u);
+  EXPECT_LT(pieces.size(), pieces_once.size());
   const Pattern_check finished = check_patterns(mesh, seams, seam_vertices, pieces);
   EXPECT_LT(finished.worst_seam_mismatch, 0.005);
   EXPECT_LE(finished.worst_delta, options.local.test.threshold);
   EXPECT_EQ(finished.flipped_faces + finished.self_overlapping_pieces, 0u);
+  std::fill(owner.begin(), owner.end(), 0);
+  for (const Flattened_patch& p : pieces) {
+    EXPECT_TRUE(Patch_view(mesh, seams, seam_vertices, p.faces).is_disc());
+    for (Face_index f : p.faces) ++owner[f];
+  }
+  for (int n : owner) EXPECT_EQ(n, 1);
 }
 
 namespace {

@@ -54,6 +54,9 @@ struct Final_flattening_options {
   std::size_t scrap_darts = Seam_removal_options().scrap_darts;
   /// Whether a scrap may be shared out among its neighbours (Seam_removal_options::dissolve_scraps).
   bool dissolve_scraps = Seam_removal_options().dissolve_scraps;
+  /// absorb_small_final_pieces(): how many times the scraps are absorbed, each time leaving
+  /// alone those whose absorption the seams could not follow.
+  std::size_t max_absorption_rounds = 4;
   /// Worker threads, one piece each (0: all available). Results do not depend on it.
   std::size_t threads = 0;
 };
@@ -313,8 +316,10 @@ Final_flattening_result finalize_pieces(const Surface_mesh& mesh, Seam_edge_map 
 /// Splitting pieces that cannot follow their seams leaves some tiny ones, which nobody wants
 /// to cut from fabric. Each is merged into the neighbour with which it passes the test (hard
 /// seams stay), or else cut anew with one (Seam_removal_options::recut_scraps), and the pieces
-/// are equalised again; if the seams then disagree by more than `max_mismatch`, everything is
-/// left as it was. Returns the pieces merged or cut anew.
+/// are equalised again. Where a seam then disagrees by more than `max_mismatch`, the scraps
+/// inside the pieces on it are left as they were and the rest are absorbed again, up to
+/// `max_absorption_rounds` times; after that, everything is left as it was. Returns the pieces
+/// merged or cut anew.
 template <class Tester, class EdgeWeightMap, class HardSeamMap>
 std::size_t absorb_small_final_pieces(const Surface_mesh& mesh, Seam_edge_map seams, Seam_vertex_map seam_vertices,
                                       HardSeamMap hard, EdgeWeightMap weights, std::vector<Flattened_patch>& pieces,
@@ -322,14 +327,6 @@ std::size_t absorb_small_final_pieces(const Surface_mesh& mesh, Seam_edge_map se
                                       Final_flattening_result& result) {
   double total_area = 0;
   for (const Flattened_patch& p : pieces) total_area += p.area;
-  bool any_small = options.min_piece_width > 0;  // known only once measured
-  for (const Flattened_patch& p : pieces)
-    any_small = any_small || p.faces.size() < options.small_piece_faces ||
-                p.area < Seam_removal_options().small_piece_area * total_area;
-  if (!any_small) return 0;
-  const std::vector<Flattened_patch> before = pieces;
-  std::vector<char> was_seam(mesh.number_of_edges(), 0);  // scraps cut anew add seams too
-  for (Edge_index e : mesh.edges()) was_seam[e.idx()] = seams[e];
   Seam_removal_options removal;
   removal.test = options.test;
   removal.small_piece_faces = options.small_piece_faces;
@@ -337,27 +334,59 @@ std::size_t absorb_small_final_pieces(const Surface_mesh& mesh, Seam_edge_map se
   removal.scrap_darts = options.scrap_darts;
   removal.dissolve_scraps = options.dissolve_scraps;
   removal.threads = options.threads;
-  Removal_state<Tester> state(mesh, seams, seam_vertices, hard, weights, std::move(pieces), tester, removal);
-  Seam_removal_result merged;
-  internal::absorb_small_pieces(state, Mean_unnaturalness{}, removal, merged);
-  pieces = state.take_pieces();
-  sort_pieces(pieces);
-  const std::size_t changed = merged.absorbed_small + merged.recut_small + merged.darted_small + merged.dissolved_small;
-  if (changed == 0) return 0;
-  const Final_flattening_result again = equalize_seam_lengths(mesh, seams, seam_vertices, pieces, options);
-  if (again.worst_mismatch_after > options.max_mismatch) {
+  bool any_small = options.min_piece_width > 0;  // known only once measured
+  for (const Flattened_patch& p : pieces)
+    any_small = any_small || p.faces.size() < options.small_piece_faces ||
+                p.area < removal.small_piece_area * total_area;
+  if (!any_small) return 0;
+  const std::vector<Flattened_patch> before = pieces;
+  std::vector<int> piece_before(mesh.number_of_faces(), -1);
+  for (std::size_t k = 0; k < before.size(); ++k)
+    for (Face_index f : before[k].faces) piece_before[f] = static_cast<int>(k);
+  std::vector<char> was_seam(mesh.number_of_edges(), 0);  // scraps cut anew add seams too
+  for (Edge_index e : mesh.edges()) was_seam[e.idx()] = seams[e];
+  auto restore = [&] {
     pieces = before;
     for (Edge_index e : mesh.edges())
       if (const bool was = was_seam[e.idx()] != 0; seams[e] != was) set_seam(mesh, seams, seam_vertices, e, was);
-    return 0;
+  };
+  std::vector<int> left_alone;  // pieces of `before` whose absorption the seams cannot follow
+  for (std::size_t round = 0; round < options.max_absorption_rounds; ++round) {
+    if (round > 0) restore();
+    Removal_state<Tester> state(mesh, seams, seam_vertices, hard, weights, pieces, tester, removal);
+    Seam_removal_result merged;
+    internal::absorb_small_pieces(state, Mean_unnaturalness{}, removal, merged, left_alone);
+    pieces = state.take_pieces();
+    sort_pieces(pieces);
+    const std::size_t changed = merged.absorbed_small + merged.recut_small + merged.darted_small + merged.dissolved_small;
+    if (changed == 0) break;
+    const Final_flattening_result again = equalize_seam_lengths(mesh, seams, seam_vertices, pieces, options);
+    if (again.worst_mismatch_after <= options.max_mismatch) {
+      result.worst_mismatch_after = again.worst_mismatch_after;
+      result.worst_delta = again.worst_delta;
+      result.absorbed_small = merged.absorbed_small;
+      result.recut_small = merged.recut_small;
+      result.darted_small = merged.darted_small;
+      result.dissolved_small = merged.dissolved_small;
+      return changed;
+    }
+    // The pieces that could not follow their seams (equalising is piece by piece, each side
+    // of a seam to its 3D length): the scraps of `before` in them stay as they were next time.
+    const std::size_t left_before = left_alone.size();
+    for (const Flattened_patch& piece : pieces) {
+      const Patch_view view(mesh, seams, seam_vertices, piece.faces);
+      if (worst_run_error(boundary_run_targets(view), piece.uv) <= options.max_mismatch / 2) continue;
+      for (Face_index f : piece.faces) {
+        const int b = piece_before[f];
+        const bool scrap = before[b].faces.size() < options.small_piece_faces ||
+                           before[b].area < removal.small_piece_area * total_area;
+        if (scrap && std::find(left_alone.begin(), left_alone.end(), b) == left_alone.end()) left_alone.push_back(b);
+      }
+    }
+    if (left_alone.size() == left_before) break;  // nothing to leave out: give up
   }
-  result.worst_mismatch_after = again.worst_mismatch_after;
-  result.worst_delta = again.worst_delta;
-  result.absorbed_small = merged.absorbed_small;
-  result.recut_small = merged.recut_small;
-  result.darted_small = merged.darted_small;
-  result.dissolved_small = merged.dissolved_small;
-  return changed;
+  restore();
+  return 0;
 }
 
 /// What the pieces a user will cut must be, checked on the final layouts: no flipped face, no

@@ -1193,10 +1193,13 @@ void greedy_pass(State& state, const Importance& importance,
 // Scraps (fewer than small_piece_faces faces, or under small_piece_area of the surface):
 // each merges into the neighbour that passes and keeps shapes best (the least shape defect
 // added, then the lowest δ), the shape budget aside: a scrap left on the sheet is worse.
+// `left_alone`: pieces of the state as it was made (their indices) that stay as they are.
 template <class State, class Importance>
 void absorb_small_pieces(State& state, const Importance& importance,
-                         const Seam_removal_options& options, Seam_removal_result& result) {
+                         const Seam_removal_options& options, Seam_removal_result& result,
+                         const std::vector<int>& left_alone = {}) {
   std::set<std::pair<int, std::size_t>> tried;  // (piece, version)
+  for (int p : left_alone) tried.insert({p, 0});
   auto small = [&](int p) {
     return state.piece(p).faces.size() < options.small_piece_faces ||
            state.piece(p).area < options.small_piece_area * state.total_area() ||
