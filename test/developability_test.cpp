@@ -543,14 +543,45 @@ TEST(LocalSeams, EveryPieceKeepsItsSeamSidesAtLengthOnTheFinalSeams) {
   EXPECT_LT(worst, 0.01);
 }
 
+namespace {
+
+// A data mesh through seam removal at the default options: where the later stages start.
+struct After_removal {
+  Prepared_mesh prepared;
+  Structural_seams structural;
+  std::vector<Flattened_patch> pieces;
+};
+
+After_removal through_seam_removal(const char* mesh_file) {
+  After_removal r{load_mesh(test::data_path(mesh_file)), {}, {}};
+  r.structural = generate_structural_seams(r.prepared);
+  const Developable_patch_options options;
+  Local_seam_result developable = generate_developable_patches(r.prepared, r.structural, options);
+  r.pieces = remove_unneeded_seams(r.prepared, r.structural, std::move(developable), options).pieces;
+  return r;
+}
+
+// Every face in exactly one piece, and every piece a disc.
+void expect_partition_into_discs(const Surface_mesh& mesh, const std::vector<Flattened_patch>& pieces) {
+  const auto seams = mesh.property_map<Edge_index, bool>("e:seam").first;
+  const auto seam_vertices = mesh.property_map<Vertex_index, bool>("v:seam").first;
+  std::vector<int> owner(mesh.number_of_faces(), 0);
+  for (const Flattened_patch& p : pieces) {
+    EXPECT_TRUE(Patch_view(mesh, seams, seam_vertices, p.faces).is_disc());
+    for (Face_index f : p.faces) ++owner[f];
+  }
+  for (int n : owner) EXPECT_EQ(n, 1);
+}
+
+}  // namespace
+
 // Tries run ahead on other threads (seam_straightening.h) give the serial moves exactly.
 TEST(SeamStraightening, SameForAnyThreadCount) {
-  Prepared_mesh one = load_mesh(test::data_path("elephant.off"));
-  Structural_seams structural_one = generate_structural_seams(one);
+  After_removal elephant = through_seam_removal("elephant.off");
+  Prepared_mesh& one = elephant.prepared;
+  Structural_seams& structural_one = elephant.structural;
+  std::vector<Flattened_patch>& pieces_one = elephant.pieces;
   const Developable_patch_options options;
-  Local_seam_result developable = generate_developable_patches(one, structural_one, options);
-  std::vector<Flattened_patch> pieces_one =
-      remove_unneeded_seams(one, structural_one, std::move(developable), options).pieces;
   Prepared_mesh two = one;
   Structural_seams structural_two = structural_one;
   std::vector<Flattened_patch> pieces_two = pieces_one;
@@ -579,12 +610,11 @@ TEST(SeamStraightening, SameForAnyThreadCount) {
 // The elephant's pieces after removal and straightening, cut at their necks and finished:
 // more compact pieces, still a partition of discs that pass h with seams whose sides agree.
 TEST(PieceSplitting, TheElephantsPiecesGetCompactAndStayValid) {
-  Prepared_mesh prepared = load_mesh(test::data_path("elephant.off"));
-  Structural_seams structural = generate_structural_seams(prepared);
+  After_removal elephant = through_seam_removal("elephant.off");
+  Prepared_mesh& prepared = elephant.prepared;
+  Structural_seams& structural = elephant.structural;
+  std::vector<Flattened_patch>& pieces = elephant.pieces;
   const Developable_patch_options options;
-  Local_seam_result developable = generate_developable_patches(prepared, structural, options);
-  std::vector<Flattened_patch> pieces =
-      remove_unneeded_seams(prepared, structural, std::move(developable), options).pieces;
   straighten_piece_seams(prepared, structural, pieces, options);
   Surface_mesh& mesh = prepared.mesh;
   const auto seams = mesh.property_map<Edge_index, bool>("e:seam").first;
@@ -606,12 +636,7 @@ TEST(PieceSplitting, TheElephantsPiecesGetCompactAndStayValid) {
   EXPECT_EQ(after.flipped_faces, 0u);
   EXPECT_EQ(after.self_overlapping_pieces, 0u);
   EXPECT_LE(after.worst_delta, options.local.test.threshold);
-  std::vector<int> owner(mesh.number_of_faces(), 0);
-  for (const Flattened_patch& p : pieces) {
-    EXPECT_TRUE(Patch_view(mesh, seams, seam_vertices, p.faces).is_disc());
-    for (Face_index f : p.faces) ++owner[f];
-  }
-  for (int n : owner) EXPECT_EQ(n, 1);
+  expect_partition_into_discs(mesh, pieces);
   // Finished twice: with a single round of final scrap absorption, all of whose merges are
   // undone because one of them cannot follow its seams, and with the default rounds, which
   // leave that scrap alone and keep the other merges.
@@ -629,12 +654,7 @@ TEST(PieceSplitting, TheElephantsPiecesGetCompactAndStayValid) {
   EXPECT_LT(finished.worst_seam_mismatch, 0.005);
   EXPECT_LE(finished.worst_delta, options.local.test.threshold);
   EXPECT_EQ(finished.flipped_faces + finished.self_overlapping_pieces, 0u);
-  std::fill(owner.begin(), owner.end(), 0);
-  for (const Flattened_patch& p : pieces) {
-    EXPECT_TRUE(Patch_view(mesh, seams, seam_vertices, p.faces).is_disc());
-    for (Face_index f : p.faces) ++owner[f];
-  }
-  for (int n : owner) EXPECT_EQ(n, 1);
+  expect_partition_into_discs(mesh, pieces);
 }
 
 namespace {
@@ -645,12 +665,11 @@ namespace {
 // seams' W before and after in `weight_before` / `weight_after`).
 Seam_straightening_result straighten_triceratops(Seam_path_objective objective, double& weight_before,
                                                  double& weight_after, Outline_teeth_result* teeth = nullptr) {
-  Prepared_mesh prepared = load_mesh(test::data_path("triceratops.off"));
-  Structural_seams structural = generate_structural_seams(prepared);
-  Developable_patch_options options;
-  Local_seam_result developable = generate_developable_patches(prepared, structural, options);
-  std::vector<Flattened_patch> pieces =
-      remove_unneeded_seams(prepared, structural, std::move(developable), options).pieces;
+  After_removal triceratops = through_seam_removal("triceratops.off");
+  Prepared_mesh& prepared = triceratops.prepared;
+  Structural_seams& structural = triceratops.structural;
+  std::vector<Flattened_patch>& pieces = triceratops.pieces;
+  const Developable_patch_options options;
   Surface_mesh& mesh = prepared.mesh;
   auto seams = mesh.property_map<Edge_index, bool>("e:seam").first;
   auto hard = mesh.property_map<Edge_index, bool>("e:hard_seam").first;
@@ -677,16 +696,12 @@ Seam_straightening_result straighten_triceratops(Seam_path_objective objective, 
   EXPECT_EQ(pieces.size(), count);
   for (Edge_index e : hard_edges) EXPECT_TRUE(seams[e]);
   // Every face in exactly one piece; every piece a disc that passes h.
-  std::vector<int> owner(mesh.number_of_faces(), 0);
-  for (const Flattened_patch& p : pieces)
-    for (Face_index f : p.faces) ++owner[f];
-  for (int n : owner) EXPECT_EQ(n, 1);
+  expect_partition_into_discs(mesh, pieces);
   auto seam_vertices = mesh.property_map<Vertex_index, bool>("v:seam").first;
   const Pattern_check check = check_patterns(mesh, seams, seam_vertices, pieces);
   EXPECT_EQ(check.flipped_faces, 0u);
   EXPECT_EQ(check.self_overlapping_pieces, 0u);
   EXPECT_LE(check.worst_delta, options.local.test.threshold);
-  for (const Flattened_patch& p : pieces) EXPECT_TRUE(Patch_view(mesh, seams, seam_vertices, p.faces).is_disc());
   return r;
 }
 
