@@ -650,6 +650,9 @@ TEST(PieceSplitting, TheElephantsPiecesGetCompactAndStayValid) {
   EXPECT_EQ(one_round.absorbed_small + one_round.dissolved_small + one_round.darted_small, 0u);
   EXPECT_GT(rounds.absorbed_small + rounds.dissolved_small + rounds.darted_small, 0u);
   EXPECT_LT(pieces.size(), pieces_once.size());
+  EXPECT_EQ(one_round.absorption_rounds, 1u);
+  EXPECT_GT(rounds.absorption_rounds, 1u);
+  EXPECT_GT(rounds.scraps_left_alone, 0u);
   const Pattern_check finished = check_patterns(mesh, seams, seam_vertices, pieces);
   EXPECT_LT(finished.worst_seam_mismatch, 0.005);
   EXPECT_LE(finished.worst_delta, options.local.test.threshold);

@@ -270,6 +270,10 @@ TEST(Tool, FullRunWritesATrueSizeSewingSheet) {
   EXPECT_EQ(report["final_flattening"]["checks"]["flipped_faces"], 0);
   EXPECT_EQ(report["final_flattening"]["checks"]["self_overlapping_pieces"], 0);
   EXPECT_LT(report["final_flattening"]["checks"]["worst_seam_mismatch"].get<double>(), 0.005);
+  // Every pass of the final scrap absorption after the first leaves one more scrap alone.
+  const auto& finished = report["final_flattening"];
+  EXPECT_LE(finished["absorption_rounds"].get<int>(), 4);
+  EXPECT_GE(finished["scraps_left_alone"].get<int>() + 1, finished["absorption_rounds"].get<int>());
   const auto& necks = report["neck_splitting"];
   // Each cut is made while a piece is tried.
   EXPECT_LE(necks["cuts"].get<int>() + necks["parts_given_to_a_neighbour"].get<int>(), necks["pieces_tried"].get<int>());

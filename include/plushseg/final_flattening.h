@@ -76,6 +76,9 @@ struct Final_flattening_result {
   std::size_t recut_small = 0;     ///< tiny pieces cut anew with a neighbour at the end
   std::size_t darted_small = 0;    ///< tiny pieces absorbed with darts at the end
   std::size_t dissolved_small = 0; ///< tiny pieces shared out among neighbours at the end
+  std::size_t absorption_rounds = 0;  ///< passes of the final scrap absorption (0: no scraps)
+  /// Scraps whose merge could not follow its seams, left as they were in the last pass.
+  std::size_t scraps_left_alone = 0;
 };
 
 namespace internal {
@@ -317,9 +320,9 @@ Final_flattening_result finalize_pieces(const Surface_mesh& mesh, Seam_edge_map 
 /// to cut from fabric. Each is merged into the neighbour with which it passes the test (hard
 /// seams stay), or else cut anew with one (Seam_removal_options::recut_scraps), and the pieces
 /// are equalised again. Where a seam then disagrees by more than `max_mismatch`, the scraps
-/// inside the pieces on it are left as they were and the rest are absorbed again, up to
-/// `max_absorption_rounds` times; after that, everything is left as it was. Returns the pieces
-/// merged or cut anew.
+/// inside the pieces that could not follow their seams are left as they were and the rest are
+/// absorbed again, up to `max_absorption_rounds` times; after that, everything is left as it
+/// was. Returns the pieces merged or cut anew.
 template <class Tester, class EdgeWeightMap, class HardSeamMap>
 std::size_t absorb_small_final_pieces(const Surface_mesh& mesh, Seam_edge_map seams, Seam_vertex_map seam_vertices,
                                       HardSeamMap hard, EdgeWeightMap weights, std::vector<Flattened_patch>& pieces,
@@ -353,6 +356,8 @@ std::size_t absorb_small_final_pieces(const Surface_mesh& mesh, Seam_edge_map se
   std::vector<int> left_alone;  // pieces of `before` whose absorption the seams cannot follow
   for (std::size_t round = 0; round < options.max_absorption_rounds; ++round) {
     if (round > 0) restore();
+    result.absorption_rounds = round + 1;
+    result.scraps_left_alone = left_alone.size();
     Removal_state<Tester> state(mesh, seams, seam_vertices, hard, weights, pieces, tester, removal);
     Seam_removal_result merged;
     internal::absorb_small_pieces(state, Mean_unnaturalness{}, removal, merged, left_alone);
