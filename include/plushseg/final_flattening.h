@@ -337,10 +337,11 @@ std::size_t absorb_small_final_pieces(const Surface_mesh& mesh, Seam_edge_map se
   removal.scrap_darts = options.scrap_darts;
   removal.dissolve_scraps = options.dissolve_scraps;
   removal.threads = options.threads;
+  auto is_scrap = [&](const Flattened_patch& p) {
+    return p.faces.size() < options.small_piece_faces || p.area < removal.small_piece_area * total_area;
+  };
   bool any_small = options.min_piece_width > 0;  // known only once measured
-  for (const Flattened_patch& p : pieces)
-    any_small = any_small || p.faces.size() < options.small_piece_faces ||
-                p.area < removal.small_piece_area * total_area;
+  for (const Flattened_patch& p : pieces) any_small = any_small || is_scrap(p);
   if (!any_small) return 0;
   const std::vector<Flattened_patch> before = pieces;
   std::vector<int> piece_before(mesh.number_of_faces(), -1);
@@ -383,9 +384,7 @@ std::size_t absorb_small_final_pieces(const Surface_mesh& mesh, Seam_edge_map se
       if (worst_run_error(boundary_run_targets(view), piece.uv) <= options.max_mismatch / 2) continue;
       for (Face_index f : piece.faces) {
         const int b = piece_before[f];
-        const bool scrap = before[b].faces.size() < options.small_piece_faces ||
-                           before[b].area < removal.small_piece_area * total_area;
-        if (scrap && std::find(left_alone.begin(), left_alone.end(), b) == left_alone.end()) left_alone.push_back(b);
+        if (is_scrap(before[b]) && std::find(left_alone.begin(), left_alone.end(), b) == left_alone.end()) left_alone.push_back(b);
       }
     }
     if (left_alone.size() == left_before) break;  // nothing to leave out: give up
