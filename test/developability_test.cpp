@@ -741,3 +741,49 @@ TEST(SeamStraightening, SmoothPathsKeepAPassingPartitionAndZigzagLess) {
   EXPECT_LT(rough_after, rough_before);
   EXPECT_NEAR(after, before - (r.cost_before - r.cost_after), 1e-9 * before);
 }
+
+TEST(SeamCurves, OnTriceratopsThePiecesStayValidAndTheSameForAnyThreadCount) {
+  After_removal one = through_seam_removal("triceratops.off");
+  After_removal two = one;
+  const Developable_patch_options options;
+  const std::size_t vertices = one.prepared.mesh.number_of_vertices();
+  const std::size_t faces = one.prepared.mesh.number_of_faces();
+  const Seam_curve_result r1 = smooth_piece_seams(one.prepared, one.structural, one.pieces, options, {}, 1);
+  const Seam_curve_result r2 = smooth_piece_seams(two.prepared, two.structural, two.pieces, options, {}, 2);
+  Surface_mesh& mesh = one.prepared.mesh;
+  // Some seams came off the edges and stayed off.
+  EXPECT_GT(r1.smoothed_curves, 0u);
+  EXPECT_LT(r1.restored_pieces, one.pieces.size());
+  EXPECT_EQ(mesh.number_of_vertices(), vertices + r1.added_vertices);
+  EXPECT_EQ(mesh.number_of_faces(), faces + r1.added_faces);
+  EXPECT_GT(r1.added_vertices, 0u);
+  EXPECT_TRUE(CGAL::is_valid_polygon_mesh(mesh));
+  EXPECT_TRUE(CGAL::is_triangle_mesh(mesh));
+  // Every piece passes the test it passed before, and they still partition the mesh into discs.
+  for (const Flattened_patch& p : one.pieces) {
+    EXPECT_LE(p.delta, options.local.test.threshold);
+    EXPECT_EQ(p.flipped_faces, 0u);
+  }
+  expect_partition_into_discs(mesh, one.pieces);
+  // New vertices name no input vertex and sit where their input position says; new faces lie
+  // in an input face.
+  const auto input_vertex = input_vertex_index_map(mesh);
+  const auto input_face = input_face_index_map(mesh);
+  std::size_t added = 0;
+  for (Vertex_index v : mesh.vertices()) added += input_vertex[v] == std::numeric_limits<std::size_t>::max();
+  EXPECT_EQ(added, r1.added_vertices);
+  for (Face_index f : mesh.faces()) EXPECT_LT(input_face[f], one.prepared.report.input_faces);
+  // The same for any thread count.
+  EXPECT_EQ(r2.smoothed_curves, r1.smoothed_curves);
+  EXPECT_EQ(r2.restored_pieces, r1.restored_pieces);
+  ASSERT_EQ(two.pieces.size(), one.pieces.size());
+  for (std::size_t p = 0; p < one.pieces.size(); ++p) {
+    EXPECT_EQ(two.pieces[p].faces, one.pieces[p].faces);
+    EXPECT_EQ(two.pieces[p].uv, one.pieces[p].uv);
+  }
+  // The final flattening runs on the refined mesh and keeps its promises.
+  const Final_flattening_result f = finalize_flattening(one.prepared, one.structural, one.pieces, options);
+  EXPECT_LE(f.worst_delta, options.local.test.threshold);
+  EXPECT_LE(f.worst_mismatch_after, Final_flattening_options().max_mismatch);
+  expect_partition_into_discs(mesh, one.pieces);
+}

@@ -2,7 +2,13 @@
 #include "test_meshes.h"
 
 #include <plushseg/patches.h>
+#include <plushseg/seam_curves.h>
 #include <plushseg/seam_graph.h>
+
+#include <CGAL/Polygon_mesh_processing/measure.h>
+
+#include <cmath>
+#include <limits>
 
 #include <gtest/gtest.h>
 
@@ -106,4 +112,179 @@ TEST(Patches, ASliverBetweenTwoSeamsIsMergedAcrossOne) {
       EXPECT_EQ(seam_vertices[v], any);
     }
   }
+}
+
+// ---- Seam curves (seam_curves.h): seams re-traced off the edges, the mesh refined along them.
+
+namespace {
+
+struct Labelled_sphere {
+  Surface_mesh mesh = test::icosphere(1.0, 4);
+  Surface_mesh::Property_map<Face_index, std::size_t> piece;
+  Surface_mesh::Property_map<Edge_index, bool> kept, seams;
+  Surface_mesh::Property_map<Vertex_index, bool> seam_vertices;
+  Surface_mesh::Property_map<Vertex_index, std::size_t> input_vertex;
+  Surface_mesh::Property_map<Vertex_index, Point_3> input_point;
+  Surface_mesh::Property_map<Face_index, std::size_t> input_face;
+  std::size_t input_faces = 0;
+
+  template <class Label>
+  explicit Labelled_sphere(Label label) {
+    piece = mesh.add_property_map<Face_index, std::size_t>("f:patch", 0).first;
+    kept = mesh.add_property_map<Edge_index, bool>("e:kept", false).first;
+    seams = mesh.add_property_map<Edge_index, bool>("e:seam", false).first;
+    seam_vertices = mesh.add_property_map<Vertex_index, bool>("v:seam", false).first;
+    input_vertex = mesh.add_property_map<Vertex_index, std::size_t>("v:input_index", 0).first;
+    input_point = mesh.add_property_map<Vertex_index, Point_3>("v:input_point").first;
+    input_face = mesh.add_property_map<Face_index, std::size_t>("f:input_index", 0).first;
+    for (Vertex_index v : mesh.vertices()) {
+      input_vertex[v] = v;
+      input_point[v] = mesh.point(v);
+    }
+    for (Face_index f : mesh.faces()) {
+      input_face[f] = f;
+      piece[f] = label(centroid(f));
+    }
+    input_faces = mesh.number_of_faces();
+    seams_from_labels(mesh, piece, kept, seams, seam_vertices);
+  }
+  Point_3 centroid(Face_index f) const {
+    Vector_3 c(0, 0, 0);
+    for (Vertex_index v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) c = c + (mesh.point(v) - CGAL::ORIGIN);
+    return CGAL::ORIGIN + c / 3;
+  }
+  std::vector<Face_index> faces_of(std::size_t p) const {
+    std::vector<Face_index> out;
+    for (Face_index f : mesh.faces())
+      if (piece[f] == p) out.push_back(f);
+    return out;
+  }
+  double area_of(std::size_t p) const {
+    double a = 0;
+    for (Face_index f : faces_of(p)) a += CGAL::Polygon_mesh_processing::face_area(f, mesh);
+    return a;
+  }
+  double seam_length() const {
+    double l = 0;
+    for (Edge_index e : mesh.edges())
+      if (seams[e]) l += CGAL::Polygon_mesh_processing::edge_length(mesh.halfedge(e), mesh);
+    return l;
+  }
+  bool is_disc(std::size_t p) const { return Patch_view(mesh, seams, seam_vertices, faces_of(p)).is_disc(); }
+  std::vector<Vertex_index> junctions() const {
+    std::vector<Vertex_index> out;
+    for (Vertex_index v : mesh.vertices()) {
+      int valence = 0;
+      for (Halfedge_index h : CGAL::halfedges_around_source(v, mesh)) valence += seams[mesh.edge(h)];
+      if (valence > 2) out.push_back(v);
+    }
+    return out;
+  }
+};
+
+double smallest_face_angle(const Surface_mesh& mesh, Face_index f) {
+  Point_3 p[3];
+  int i = 0;
+  for (Vertex_index v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) p[i++] = mesh.point(v);
+  return internal::smallest_angle(p[0], p[1], p[2]);
+}
+
+}  // namespace
+
+TEST(SeamCurves, AJaggedCircleBecomesTheCircle) {
+  // A plane cut of the unit sphere, labelled by face centroid: the edge seam zig-zags around
+  // the circle where the plane meets the sphere.
+  const Vector_3 normal(0.2, 0.1, 1.0);
+  const double offset = 0.13;
+  Labelled_sphere s([&](const Point_3& c) { return (c - CGAL::ORIGIN) * normal > offset ? 1u : 0u; });
+  const double distance = offset / std::sqrt(normal.squared_length());
+  const double circle = 2 * CGAL_PI * std::sqrt(1 - distance * distance);
+  const double edge_length = s.seam_length();
+  const double areas[2] = {s.area_of(0), s.area_of(1)};
+  ASSERT_GT(edge_length, 1.08 * circle);  // the test means something
+
+  const Seam_curve_result r = smooth_seam_curves(s.mesh, s.piece, s.kept, s.seams, s.seam_vertices);
+  EXPECT_EQ(r.curves, 1u);
+  EXPECT_EQ(r.smoothed_curves, 1u);
+  EXPECT_GT(r.added_vertices, 0u);
+  EXPECT_EQ(r.added_faces, s.mesh.number_of_faces() - s.input_faces);
+  EXPECT_TRUE(CGAL::is_valid_polygon_mesh(s.mesh));
+  EXPECT_TRUE(CGAL::is_triangle_mesh(s.mesh));
+  EXPECT_TRUE(CGAL::is_closed(s.mesh));
+  EXPECT_TRUE(s.is_disc(0));
+  EXPECT_TRUE(s.is_disc(1));
+  // The seam is now within 2 % of the circle (the chords of a sphere are a little shorter).
+  EXPECT_NEAR(s.seam_length() / circle, 1.0, 0.02) << "edges: " << edge_length / circle;
+  for (int p = 0; p < 2; ++p) EXPECT_NEAR(s.area_of(static_cast<std::size_t>(p)) / areas[p], 1.0, 0.03);
+  // Every piece of a cut face lies in its input face; new vertices name no input vertex and
+  // carry their input position; the refinement made no needle.
+  std::size_t new_vertices = 0;
+  for (Vertex_index v : s.mesh.vertices())
+    if (s.input_vertex[v] == std::numeric_limits<std::size_t>::max()) {
+      ++new_vertices;
+      EXPECT_EQ(s.input_point[v], s.mesh.point(v));
+    }
+  EXPECT_EQ(new_vertices, r.added_vertices);
+  Surface_mesh input = test::icosphere(1.0, 4);
+  for (Face_index f : s.mesh.faces()) {
+    const Face_index parent(static_cast<Surface_mesh::size_type>(s.input_face[f]));
+    Point_3 corner[3];
+    int i = 0;
+    for (Vertex_index v : CGAL::vertices_around_face(input.halfedge(parent), input)) corner[i++] = input.point(v);
+    const Kernel::Triangle_3 triangle(corner[0], corner[1], corner[2]);
+    EXPECT_LT(CGAL::squared_distance(triangle, s.centroid(f)), 1e-20);
+    if (static_cast<std::size_t>(f) >= s.input_faces || s.mesh.degree(f) != 3)
+      EXPECT_GT(smallest_face_angle(s.mesh, f), CGAL_PI / 180);
+  }
+}
+
+TEST(SeamCurves, JunctionsStayAndThreeSectorsStayDiscs) {
+  // Three sectors around the z axis: three seams from pole to pole, meeting at two junctions.
+  Labelled_sphere s([](const Point_3& c) {
+    const double a = std::atan2(c.y(), c.x()) + CGAL_PI + 0.3;  // in (0.3, 2π + 0.3]
+    return static_cast<std::size_t>(std::fmod(a, 2 * CGAL_PI) / (2 * CGAL_PI / 3)) % 3;
+  });
+  const std::vector<Vertex_index> junctions = s.junctions();
+  ASSERT_EQ(junctions.size(), 2u);
+  const double edge_length = s.seam_length();
+  const Seam_curve_result r = smooth_seam_curves(s.mesh, s.piece, s.kept, s.seams, s.seam_vertices);
+  EXPECT_EQ(r.curves, 3u);
+  EXPECT_EQ(r.smoothed_curves, 3u);
+  EXPECT_EQ(s.junctions(), junctions);
+  for (std::size_t p = 0; p < 3; ++p) EXPECT_TRUE(s.is_disc(p)) << p;
+  // Three half great circles, 3π in all, against the zig-zag.
+  EXPECT_LT(s.seam_length(), edge_length);
+  EXPECT_NEAR(s.seam_length() / (3 * CGAL_PI), 1.0, 0.03) << "edges: " << edge_length / (3 * CGAL_PI);
+}
+
+TEST(SeamCurves, KeptSeamsAndCreasesKeepTheirEdges) {
+  const auto label = [](const Point_3& c) { return c.z() > 0.1 + 0.2 * c.x() ? 1u : 0u; };
+  {  // A crease threshold of 0 makes every seam vertex a crease: nothing moves.
+    Labelled_sphere s(label);
+    const std::size_t faces = s.mesh.number_of_faces();
+    Seam_curve_options options;
+    options.crease_angle = 0;
+    const Seam_curve_result r = smooth_seam_curves(s.mesh, s.piece, s.kept, s.seams, s.seam_vertices, options);
+    EXPECT_EQ(r.curves, 1u);
+    EXPECT_EQ(r.hard_curves, 1u);
+    EXPECT_EQ(r.added_vertices, 0u);
+    EXPECT_EQ(s.mesh.number_of_faces(), faces);
+  }
+  {  // A kept (hard) seam stays on its edges.
+    Labelled_sphere s(label);
+    std::vector<Edge_index> seam;
+    for (Edge_index e : s.mesh.edges())
+      if (s.seams[e]) {
+        s.kept[e] = true;
+        seam.push_back(e);
+      }
+    const Seam_curve_result r = smooth_seam_curves(s.mesh, s.piece, s.kept, s.seams, s.seam_vertices);
+    EXPECT_EQ(r.hard_curves, 1u);
+    EXPECT_EQ(r.added_vertices, 0u);
+    for (Edge_index e : seam) EXPECT_TRUE(s.seams[e]);
+  }
+  Labelled_sphere s(label);
+  Seam_curve_options bad;
+  bad.smoothing_length = 0;
+  EXPECT_THROW(smooth_seam_curves(s.mesh, s.piece, s.kept, s.seams, s.seam_vertices, bad), Invalid_argument);
 }

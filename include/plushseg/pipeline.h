@@ -20,6 +20,7 @@
 #include <plushseg/curvature.h>
 #include <plushseg/edge_weight.h>
 #include <plushseg/final_flattening.h>
+#include <plushseg/seam_curves.h>
 #include <plushseg/seam_straightening.h>
 #include <plushseg/local_seams.h>
 #include <plushseg/errors.h>
@@ -255,6 +256,19 @@ PLUSHSEG_DECL Piece_splitting_result split_branching_pieces(Prepared_mesh& prepa
                                                          std::vector<Flattened_patch>& pieces,
                                                          const Developable_patch_options& patch_options,
                                                          Piece_splitting_options options = {});
+
+/// Stage 9e after split_branching_pieces(): the seams between pieces re-traced as smooth
+/// curves off the mesh's edges, the working mesh refined along them (seam_curves.h), and every
+/// piece flattened again with the same tester and threshold; a piece that no longer passes
+/// gets its old outline back, with its neighbours' sides of it. Hard seams and the seams
+/// inside a piece keep their edges. Adds vertices (with "v:input_point" interpolated and no
+/// "v:input_index") and faces (with their parent's "f:input_index") to the working mesh;
+/// updates "e:seam", "v:seam" and "f:patch". Deterministic for any `threads`.
+PLUSHSEG_DECL Seam_curve_result smooth_piece_seams(Prepared_mesh& prepared, Structural_seams& structural,
+                                                   std::vector<Flattened_patch>& pieces,
+                                                   const Developable_patch_options& patch_options,
+                                                   const Seam_curve_options& options = {},
+                                                   std::size_t threads = 0);
 
 /// Stage 10 after remove_unneeded_seams(): pieces relaxed, both sides of every seam brought to
 /// one length (splitting pieces that cannot follow, see finalize_pieces(), then merging the

@@ -306,6 +306,93 @@ PLUSHSEG_DECL Piece_splitting_result split_branching_pieces(Prepared_mesh& prepa
   return result;
 }
 
+PLUSHSEG_DECL Seam_curve_result smooth_piece_seams(Prepared_mesh& prepared, Structural_seams& structural,
+                                                   std::vector<Flattened_patch>& pieces,
+                                                   const Developable_patch_options& patch_options,
+                                                   const Seam_curve_options& options, std::size_t threads) {
+  Surface_mesh& mesh = prepared.mesh;
+  internal::Stage_timer timer(structural.timings);
+  const internal::Seam_maps m(mesh);
+  internal::label_faces_by_piece(mesh, pieces);
+  auto patch = mesh.property_map<Face_index, std::size_t>("f:patch").first;
+  // Seams that stay whatever the labels: hard seams, darts and the cuts inside a piece.
+  auto kept = mesh.add_property_map<Edge_index, bool>("e:kept_seam", false).first;
+  for (Edge_index e : mesh.edges()) {
+    const Halfedge_index h = mesh.halfedge(e);
+    const bool inside = !mesh.is_border(e) && patch[mesh.face(h)] == patch[mesh.face(mesh.opposite(h))];
+    kept[e] = m.hard[e] || (m.seams[e] && inside);
+  }
+  // Each face's piece and face before the refinement (new faces copy their parent's).
+  auto original = mesh.add_property_map<Face_index, std::size_t>("f:piece_before_curves", 0).first;
+  auto before = mesh.add_property_map<Face_index, std::size_t>("f:face_before_curves", 0).first;
+  for (Face_index f : mesh.faces()) {
+    original[f] = patch[f];
+    before[f] = f;
+  }
+  const internal::Layout_transfer transfer(mesh, pieces);
+  std::vector<double> old_delta(pieces.size());
+  for (std::size_t p = 0; p < pieces.size(); ++p) old_delta[p] = pieces[p].delta;
+  Seam_curve_result result = smooth_seam_curves(mesh, patch, kept, m.seams, m.seam_vertices, options);
+
+  // Every piece flattened on the refined mesh from its old layout carried over; a piece that
+  // fails, and its neighbours where they took or gave faces, back to the old outline, until
+  // all pass. A piece on its old outline keeps its old layout, which passed.
+  const Developability_options test = internal::stage_test(patch_options);
+  std::vector<char> retest(pieces.size(), 1), restored(pieces.size(), 0);
+  for (;;) {
+    std::vector<std::vector<Face_index>> faces(pieces.size());
+    std::vector<char> changed(pieces.size(), 0);
+    for (Face_index f : mesh.faces()) {
+      faces[patch[f]].push_back(f);
+      if (patch[f] != original[f]) changed[patch[f]] = changed[original[f]] = 1;
+    }
+    std::vector<std::size_t> todo;
+    for (std::size_t p = 0; p < pieces.size(); ++p)
+      if (retest[p]) todo.push_back(p);
+    std::vector<char> failed(pieces.size(), 0);
+    internal::with_tester(patch_options, [&](const auto& tester) {
+      internal::parallel_for_index(todo.size(), threads, [&](std::size_t i) {
+        const std::size_t p = todo[i];
+        const Patch_view view(mesh, m.seams, m.seam_vertices, faces[p]);
+        const std::vector<Eigen::Vector2d> start = transfer.start(view, p, before);
+        Developability_result r;
+        if constexpr (supports_warm_start<std::decay_t<decltype(tester)>>::value)
+          r = start.empty() ? tester(view, test) : tester(view, test, start);
+        else
+          r = tester(view, test);
+        if (!r.passes && !changed[p] && !start.empty()) {  // its old layout, exactly
+          r.passes = true;
+          r.uv = start;
+          r.delta = old_delta[p];
+          r.flipped_faces = 0;
+          r.boundary_overlaps = 0;
+        }
+        failed[p] = !r.passes;
+        if (r.passes) pieces[p] = make_flattened_patch(view, faces[p], std::move(r));
+      });
+      return 0;
+    });
+    retest.assign(pieces.size(), 0);
+    bool any = false;
+    for (Face_index f : mesh.faces())
+      if ((failed[patch[f]] || failed[original[f]]) && patch[f] != original[f]) {
+        if (failed[patch[f]]) restored[patch[f]] = 1;
+        if (failed[original[f]]) restored[original[f]] = 1;
+        retest[patch[f]] = retest[original[f]] = 1;
+        patch[f] = original[f];
+        any = true;
+      }
+    if (!any) break;
+    seams_from_labels(mesh, patch, kept, m.seams, m.seam_vertices);
+  }
+  result.restored_pieces = static_cast<std::size_t>(std::count(restored.begin(), restored.end(), 1));
+  mesh.remove_property_map(kept);
+  mesh.remove_property_map(original);
+  mesh.remove_property_map(before);
+  timer.lap("seam curves");
+  return result;
+}
+
 PLUSHSEG_DECL Final_flattening_result finalize_flattening(Prepared_mesh& prepared, Structural_seams& structural,
                                                    std::vector<Flattened_patch>& pieces,
                                                    const Developable_patch_options& patch_options,
