@@ -352,6 +352,49 @@ TEST(Tool, ShapeOptionsReachTheStages) {
   EXPECT_TRUE(report["final_flattening"]["checks"]["passed"].get<bool>());
 }
 
+TEST(Tool, SmoothSeamCurvesRefineTheMeshAndTheOutputsFollow) {
+  Temporary_directory dir;
+  const std::string out = dir.file("tri");
+  const Tool_run r =
+      run_tool(test::data_path("triceratops.off") + " -o " + out + " --size 30cm --seam-curves smooth -q", dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto report = nlohmann::json::parse(read_file(out + "/report.json"));
+  const auto& curves = report["seam_curves"];
+  const std::size_t added_vertices = curves["added_vertices"], added_faces = curves["added_faces"];
+  EXPECT_GT(curves["smoothed"].get<std::size_t>(), 0u);
+  EXPECT_GT(added_vertices, 0u);
+  EXPECT_TRUE(report["final_flattening"]["checks"]["passed"].get<bool>());
+  EXPECT_LE(report["pieces"]["worst_delta"].get<double>(), 0.05);
+  // patterns.obj: the input's vertices first, in input order, then the ones the curves added.
+  const Polygon_soup input = read_polygon_soup_file(test::data_path("triceratops.off"));
+  std::istringstream lines(read_file(out + "/patterns.obj"));
+  std::vector<Point_3> v;
+  for (std::string line; std::getline(lines, line);)
+    if (line.rfind("v ", 0) == 0) {
+      std::istringstream words(line.substr(2));
+      double x, y, z;
+      words >> x >> y >> z;
+      v.emplace_back(x, y, z);
+    }
+  ASSERT_EQ(v.size(), input.points.size() + added_vertices);
+  for (std::size_t i = 0; i < input.points.size(); ++i) EXPECT_EQ(v[i], input.points[i]) << i;
+  // segmentation.ply: the refined mesh, every face naming the input face it lies in.
+  Surface_mesh segmentation;
+  std::ifstream ply(out + "/segmentation.ply");
+  ASSERT_TRUE(CGAL::IO::read_PLY(ply, segmentation));
+  EXPECT_EQ(segmentation.number_of_faces(), input.polygons.size() + added_faces);
+  auto [input_face, found] = segmentation.property_map<Face_index, int>("f:input_face");
+  ASSERT_TRUE(found);
+  for (Face_index f : segmentation.faces()) {
+    EXPECT_GE(input_face[f], 0);
+    EXPECT_LT(input_face[f], static_cast<int>(input.polygons.size()));
+  }
+  // The default keeps the seams on the edges.
+  const Tool_run edges = run_tool(test::data_path("triceratops.off") + " -o " + dir.file("edges") + " -q", dir);
+  ASSERT_EQ(edges.status, 0) << edges.err;
+  EXPECT_FALSE(nlohmann::json::parse(read_file(dir.file("edges") + "/report.json")).contains("seam_curves"));
+}
+
 TEST(Tool, RejectsLengthsWithoutAUnitItKnows) {
   Temporary_directory dir;
   const std::string tri = test::data_path("triceratops.off");

@@ -18,10 +18,10 @@ Input_order input_order(const Prepared_mesh& prepared) {
   std::vector<char> taken(n_input, 0);
   for (Vertex_index v : mesh.vertices()) {
     const std::size_t i = input_vertex[v];
-    if (!taken[i]) {
+    if (i < n_input && !taken[i]) {
       taken[i] = 1;
       order.output_index[v] = i;
-    } else {  // a copy of a split non-manifold vertex
+    } else {  // a copy of a split non-manifold vertex, or a vertex a seam curve added
       order.output_index[v] = order.points.size();
       order.points.push_back(input_point[v]);
     }

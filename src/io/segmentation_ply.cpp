@@ -41,6 +41,9 @@ Surface_mesh input_ordered_mesh(const Prepared_mesh& prepared,
   for (const Point_3& p : order.points) out.add_vertex(p);
   auto patch = out.add_property_map<Face_index, std::int32_t>("f:patch", 0).first;
   auto color = out.add_property_map<Face_index, CGAL::IO::Color>("f:color").first;
+  // The input face each face lies in: seam curves cut input faces into several.
+  auto input_face = out.add_property_map<Face_index, std::int32_t>("f:input_face", 0).first;
+  const auto working_input_face = input_face_index_map(mesh);
   for (Face_index f : faces_in_input_order(prepared)) {
     std::vector<Vertex_index> corners;
     for (Vertex_index v : CGAL::vertices_around_face(mesh.halfedge(f), mesh))
@@ -50,6 +53,7 @@ Surface_mesh input_ordered_mesh(const Prepared_mesh& prepared,
       throw Invalid_argument("input_ordered_mesh: the working mesh is not manifold");
     patch[g] = static_cast<std::int32_t>(face_patch[f]);
     color[g] = patch_color(face_patch[f]);
+    input_face[g] = static_cast<std::int32_t>(working_input_face[f]);
   }
   return out;
 }

@@ -68,6 +68,8 @@ struct Command_line {
   plushseg::Seam_removal_pipeline_options removal;
   plushseg::Piece_splitting_options splitting;
   bool split_necks = true;
+  // Edges until smooth curves keep most pieces within h (README, "Seam curves").
+  std::string seam_curves = "edges";
   std::string strategy = "compact";
   std::string split = "straight";
   std::string peel = "across";
@@ -146,6 +148,12 @@ void add_options(CLI::App& app, Command_line& cl) {
                  "After seam removal, cut a branching piece at its neck where both parts keep "
                  "its layout and the shapes gain, the part cut off given to a neighbour where "
                  "their union passes (true/false)")
+      ->capture_default_str();
+  app.add_option("--seam-curves", cl.seam_curves,
+                 "smooth: the seams between pieces re-traced as smooth curves across the faces, "
+                 "the mesh refined along them, where both pieces still pass (experimental: most "
+                 "pieces do not yet); edges: seams along the mesh's edges")
+      ->check(CLI::IsMember({"smooth", "edges"}))
       ->capture_default_str();
   app.add_option("--neck-gain", cl.splitting.min_gain,
                  "A neck whose part cut off no neighbour takes is cut on its own (a piece more) "
@@ -421,6 +429,7 @@ int run(Command_line& cl) {
   plushseg::Seam_straightening_result straightened;
   plushseg::Outline_teeth_result teeth;
   plushseg::Piece_splitting_result necks;
+  plushseg::Seam_curve_result curves;
   plushseg::Final_flattening_result finalized;
   if (local) {
     cl.developable.tester = cl.tester == "arap" ? plushseg::Tester_kind::arap : plushseg::Tester_kind::lpfb;
@@ -498,6 +507,10 @@ int run(Command_line& cl) {
         cl.splitting.min_piece_width = cl.removal.removal.min_piece_width;
         necks = plushseg::split_branching_pieces(prepared, seams, pieces, cl.developable, cl.splitting);
       }
+    }
+    if (cl.seam_curves == "smooth") {
+      curves = plushseg::smooth_piece_seams(prepared, seams, pieces, cl.developable, {}, cl.structural.threads);
+      initial_seams.resize(mesh.number_of_edges(), false);  // the refinement's edges were no seams
     }
     plushseg::Final_flattening_options final_options;
     if (!removal) final_options.small_piece_faces = 0;  // local seams' pieces as they are, sewable
@@ -593,6 +606,7 @@ int run(Command_line& cl) {
       report["outline_teeth"] = plushseg::tool::outline_teeth_json(teeth);
       report["neck_splitting"] = plushseg::tool::piece_splitting_json(necks);
     }
+    if (cl.seam_curves == "smooth") report["seam_curves"] = plushseg::tool::seam_curves_json(curves);
     report["final_flattening"] = plushseg::tool::final_flattening_json(finalized, check);
     const plushseg::tool::Piece_units units{millimetres_per_working_unit, sheet_options.allowance};
     report["pieces"] = plushseg::tool::pieces_json(pieces, measures, check, cl.developable, units);

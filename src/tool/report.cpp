@@ -211,6 +211,16 @@ Json piece_splitting_json(const Piece_splitting_result& r) {
               {"seam_length_added", r.seam_length_added}};
 }
 
+Json seam_curves_json(const Seam_curve_result& r) {
+  return Json{{"segments", r.curves},
+              {"smoothed", r.smoothed_curves},
+              {"kept_hard_or_crease", r.hard_curves},
+              {"kept_for_discs", r.kept_curves},
+              {"restored_pieces", r.restored_pieces},
+              {"added_vertices", r.added_vertices},
+              {"added_faces", r.added_faces}};
+}
+
 Json seam_straightening_json(const Seam_straightening_result& r) {
   Json j;
   j["segments"] = r.segments;

@@ -48,6 +48,7 @@ Json outline_teeth_json(const Outline_teeth_result& result);
 /// Neck splitting: pieces tried, chords traced, cuts made on their own and with the part cut
 /// off given to a neighbour, flattenings, and the seam length added.
 Json piece_splitting_json(const Piece_splitting_result& result);
+Json seam_curves_json(const Seam_curve_result& result);
 /// The final flattening: what it did, and the checks every run makes on the written layouts.
 Json final_flattening_json(const Final_flattening_result& result, const Pattern_check& check);
 /// The sewing sheet: units, scale, allowance, size, pages, pieces with their cut counts.
