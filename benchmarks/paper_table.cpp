@@ -75,6 +75,7 @@ Run run_once(const std::string& path, const Developable_patch_options& test, Str
   std::vector<Flattened_patch> pieces = remove_unneeded_seams(mesh, seams, std::move(local), test, removal).pieces;
   straighten_piece_seams(mesh, seams, pieces, test);
   split_branching_pieces(mesh, seams, pieces, test);
+  smooth_piece_seams(mesh, seams, pieces, test);
   finalize_flattening(mesh, seams, pieces, test);
   r.removal = seconds_since(start);
   r.pieces = pieces.size();

@@ -26,6 +26,7 @@ void whole_pipeline(benchmark::State& state, const std::string& name, Strategy_k
     std::vector<Flattened_patch> result = remove_unneeded_seams(m, s, std::move(local), patch_options, removal).pieces;
     straighten_piece_seams(m, s, result, patch_options);
     split_branching_pieces(m, s, result, patch_options);
+    smooth_piece_seams(m, s, result, patch_options);
     finalize_flattening(m, s, result, patch_options);
     pieces = result.size();
   }

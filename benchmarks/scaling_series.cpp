@@ -80,6 +80,9 @@ int run_one(const std::string& path) {
   split_branching_pieces(mesh, seams, pieces, test);
   stages["piece splitting"] = seconds_since(start);
   start = std::chrono::steady_clock::now();
+  smooth_piece_seams(mesh, seams, pieces, test);
+  stages["seam curves"] = seconds_since(start);
+  start = std::chrono::steady_clock::now();
   finalize_flattening(mesh, seams, pieces, test);
   stages["final flattening"] = seconds_since(start);
   j["total_seconds"] = seconds_since(begin);

@@ -37,6 +37,8 @@ struct Stage_inputs {
   std::vector<Flattened_patch> straightened_pieces;
   Prepared_mesh split;  // after piece splitting
   std::vector<Flattened_patch> split_pieces;
+  Prepared_mesh curved;  // after the seam curves
+  std::vector<Flattened_patch> curved_pieces;
   Prepared_mesh final;  // after the final flattening
   std::vector<Flattened_patch> final_pieces;
 };
@@ -62,8 +64,11 @@ const Stage_inputs& inputs(const std::string& name) {
   s.split = s.straightened;
   s.split_pieces = s.straightened_pieces;
   split_branching_pieces(s.split, s.seams, s.split_pieces, test_options);
-  s.final = s.split;
-  s.final_pieces = s.split_pieces;
+  s.curved = s.split;
+  s.curved_pieces = s.split_pieces;
+  smooth_piece_seams(s.curved, s.seams, s.curved_pieces, test_options);
+  s.final = s.curved;
+  s.final_pieces = s.curved_pieces;
   finalize_flattening(s.final, s.seams, s.final_pieces, test_options);
   return s;
 }
@@ -124,13 +129,28 @@ void piece_splitting(benchmark::State& state, const std::string& name) {
   state.counters["pieces"] = static_cast<double>(pieces);
 }
 
+void seam_curves(benchmark::State& state, const std::string& name) {
+  const Stage_inputs& in = inputs(name);
+  std::size_t curves = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    Prepared_mesh m = in.split;
+    std::vector<Flattened_patch> result = in.split_pieces;
+    Structural_seams seams = in.seams;
+    state.ResumeTiming();
+    const Seam_curve_result r = smooth_piece_seams(m, seams, result, test_options);
+    curves = r.smoothed_curves - r.undone_curves;
+  }
+  state.counters["smooth_curves"] = static_cast<double>(curves);
+}
+
 void final_flattening(benchmark::State& state, const std::string& name) {
   const Stage_inputs& in = inputs(name);
   std::size_t pieces = 0;
   for (auto _ : state) {
     state.PauseTiming();
-    Prepared_mesh m = in.split;
-    std::vector<Flattened_patch> result = in.split_pieces;
+    Prepared_mesh m = in.curved;
+    std::vector<Flattened_patch> result = in.curved_pieces;
     Structural_seams seams = in.seams;
     state.ResumeTiming();
     finalize_flattening(m, seams, result, test_options);
@@ -171,6 +191,7 @@ const bool registered = [] {
       add(std::string("seam_removal_") + strategy_name(k), [n, k](benchmark::State& s) { seam_removal(s, n, k); });
     add("seam_straightening", [n](benchmark::State& s) { seam_straightening(s, n); });
     add("piece_splitting", [n](benchmark::State& s) { piece_splitting(s, n); });
+    add("seam_curves", [n](benchmark::State& s) { seam_curves(s, n); });
     add("final_flattening", [n](benchmark::State& s) { final_flattening(s, n); });
     add("pattern_output", [n](benchmark::State& s) { pattern_output(s, n); });
   }

@@ -356,7 +356,7 @@ TEST(Tool, SmoothSeamCurvesRefineTheMeshAndTheOutputsFollow) {
   Temporary_directory dir;
   const std::string out = dir.file("tri");
   const Tool_run r =
-      run_tool(test::data_path("triceratops.off") + " -o " + out + " --size 30cm --seam-curves smooth -q", dir);
+      run_tool(test::data_path("triceratops.off") + " -o " + out + " --size 30cm -q", dir);  // smooth: the default
   ASSERT_EQ(r.status, 0) << r.err;
   const auto report = nlohmann::json::parse(read_file(out + "/report.json"));
   const auto& curves = report["seam_curves"];
@@ -389,10 +389,15 @@ TEST(Tool, SmoothSeamCurvesRefineTheMeshAndTheOutputsFollow) {
     EXPECT_GE(input_face[f], 0);
     EXPECT_LT(input_face[f], static_cast<int>(input.polygons.size()));
   }
-  // The default keeps the seams on the edges.
-  const Tool_run edges = run_tool(test::data_path("triceratops.off") + " -o " + dir.file("edges") + " -q", dir);
+  // --seam-curves edges keeps every seam on the edges: the input mesh as it is.
+  const Tool_run edges =
+      run_tool(test::data_path("triceratops.off") + " -o " + dir.file("edges") + " --seam-curves edges -q", dir);
   ASSERT_EQ(edges.status, 0) << edges.err;
   EXPECT_FALSE(nlohmann::json::parse(read_file(dir.file("edges") + "/report.json")).contains("seam_curves"));
+  Surface_mesh on_edges;
+  std::ifstream edges_ply(dir.file("edges") + "/segmentation.ply");
+  ASSERT_TRUE(CGAL::IO::read_PLY(edges_ply, on_edges));
+  EXPECT_EQ(on_edges.number_of_faces(), input.polygons.size());
 }
 
 TEST(Tool, RejectsLengthsWithoutAUnitItKnows) {
@@ -614,15 +619,17 @@ TEST(Tool, TargetFacesSegmentsACopyAndCutsTheOriginal) {
   EXPECT_GE(simplification["pieces_found"].get<std::size_t>(), 1u);
   EXPECT_TRUE(report["final_flattening"]["checks"]["passed"].get<bool>());
   EXPECT_LE(report["pieces"]["worst_delta"].get<double>(), 0.05);
-  // The pieces are the original's: every one of its faces is in the segmentation and the patterns.
+  // The pieces are the original's: every one of its faces (cut along the seam curves) is in the
+  // segmentation and the patterns.
+  const std::size_t faces = 5660u + report["seam_curves"]["added_faces"].get<std::size_t>();
   Surface_mesh segmentation;
   std::ifstream ply(out + "/segmentation.ply", std::ios::binary);
   ASSERT_TRUE(CGAL::IO::read_PLY(ply, segmentation));
-  EXPECT_EQ(segmentation.number_of_faces(), 5660u);
+  EXPECT_EQ(segmentation.number_of_faces(), faces);
   std::size_t pattern_faces = 0;
   std::istringstream lines(read_file(out + "/patterns.obj"));
   for (std::string line; std::getline(lines, line);) pattern_faces += line.rfind("f ", 0) == 0;
-  EXPECT_EQ(pattern_faces, 5660u);
+  EXPECT_EQ(pattern_faces, faces);
 
   // Every stage to stop after works on a copy too; a mesh already small enough is not simplified.
   for (const char* stage : {"seams", "local"}) {

@@ -67,8 +67,9 @@ struct Seam_curve_result {
   std::size_t hard_curves = 0;      ///< kept: a hard seam, or a crease all along
   std::size_t kept_curves = 0;      ///< kept: a piece would not have stayed a disc
   /// smooth_piece_seams(): pieces that failed the developability test on their new outline
-  /// and got their old one back (the segments around them keep their edges).
+  /// and gave back curves (each time the one that moved most of their area) until they passed.
   std::size_t restored_pieces = 0;
+  std::size_t undone_curves = 0;  ///< smooth_piece_seams(): curves given back to their edges
   std::size_t added_vertices = 0;
   std::size_t added_faces = 0;
 };
@@ -160,6 +161,14 @@ inline double angle_defect(const Surface_mesh& mesh, Vertex_index v) {
     if (l > 0) sum += std::acos(std::clamp(a * b / l, -1.0, 1.0));
   }
   return 2 * CGAL_PI - sum;
+}
+
+inline double face_area(const Surface_mesh& mesh, Face_index f) {
+  const Halfedge_index h = mesh.halfedge(f);
+  const Point_3& a = mesh.point(mesh.source(h));
+  const Point_3& b = mesh.point(mesh.target(h));
+  const Point_3& c = mesh.point(mesh.target(mesh.next(h)));
+  return std::sqrt(CGAL::cross_product(b - a, c - a).squared_length()) / 2;
 }
 
 // The smallest angle of triangle (a, b, c), for choosing a quad's diagonal.
@@ -575,12 +584,15 @@ void seams_from_labels(const Surface_mesh& mesh, FacePieceMap piece, KeptEdgeMap
 /// along it (see the file comment). `piece` labels the faces (each piece a disc, cut by
 /// `seams`); `kept` marks the seams that stay on their edges whatever the labels (the hard
 /// seams and the seams inside a piece); both gain the new elements. `seams` and
-/// `seam_vertices` are rewritten. Deterministic.
+/// `seam_vertices` are rewritten. `moved_by`, when given (a map whose default is −1), receives
+/// for every face that changed piece the number of the curve that moved it (curves numbered
+/// from 0 in the order they are re-traced), so that a caller can undo one curve. Deterministic.
 /// \throw Topology_error if the mesh is not a triangle mesh.
 template <class FacePieceMap, class KeptEdgeMap>
 Seam_curve_result smooth_seam_curves(Surface_mesh& mesh, FacePieceMap piece, KeptEdgeMap kept,
                                      Seam_edge_map seams, Seam_vertex_map seam_vertices,
-                                     const Seam_curve_options& options = {}) {
+                                     const Seam_curve_options& options = {},
+                                     Surface_mesh::Property_map<Face_index, int>* moved_by = nullptr) {
   if (!CGAL::is_triangle_mesh(mesh)) throw Topology_error("smooth_seam_curves: the mesh is not a triangle mesh");
   if (!(options.smoothing_length > 0) || !(options.snap_fraction >= 0 && options.snap_fraction < 0.5))
     throw Invalid_argument("smooth_seam_curves: smoothing_length must be > 0, snap_fraction in [0, 0.5)");
@@ -620,8 +632,12 @@ Seam_curve_result smooth_seam_curves(Surface_mesh& mesh, FacePieceMap piece, Kep
     result.added_vertices += added;
     seams_from_labels(mesh, piece, kept, seams, seam_vertices);
     if (is_disc(a) && is_disc(b)) {
+      for (Face_index f : touched)
+        if (previous[f] != piece[f]) {
+          if (moved_by) (*moved_by)[f] = static_cast<int>(result.smoothed_curves);
+          previous[f] = piece[f];
+        }
       ++result.smoothed_curves;
-      for (Face_index f : touched) previous[f] = piece[f];
       continue;
     }
     // A piece would not stay a disc: the faces go back to their pieces (the refinement stays,

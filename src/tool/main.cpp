@@ -68,8 +68,7 @@ struct Command_line {
   plushseg::Seam_removal_pipeline_options removal;
   plushseg::Piece_splitting_options splitting;
   bool split_necks = true;
-  // Edges until smooth curves keep most pieces within h (README, "Seam curves").
-  std::string seam_curves = "edges";
+  std::string seam_curves = "smooth";
   std::string strategy = "compact";
   std::string split = "straight";
   std::string peel = "across";
@@ -151,8 +150,8 @@ void add_options(CLI::App& app, Command_line& cl) {
       ->capture_default_str();
   app.add_option("--seam-curves", cl.seam_curves,
                  "smooth: the seams between pieces re-traced as smooth curves across the faces, "
-                 "the mesh refined along them, where both pieces still pass (experimental: most "
-                 "pieces do not yet); edges: seams along the mesh's edges")
+                 "the mesh refined along them, where both pieces still pass; edges: every seam "
+                 "along the mesh's edges")
       ->check(CLI::IsMember({"smooth", "edges"}))
       ->capture_default_str();
   app.add_option("--neck-gain", cl.splitting.min_gain,
@@ -508,7 +507,7 @@ int run(Command_line& cl) {
         necks = plushseg::split_branching_pieces(prepared, seams, pieces, cl.developable, cl.splitting);
       }
     }
-    if (cl.seam_curves == "smooth") {
+    if (removal && cl.seam_curves == "smooth") {  // local seams' pieces stay as the paper's stage left them
       curves = plushseg::smooth_piece_seams(prepared, seams, pieces, cl.developable, {}, cl.structural.threads);
       initial_seams.resize(mesh.number_of_edges(), false);  // the refinement's edges were no seams
     }
@@ -606,7 +605,7 @@ int run(Command_line& cl) {
       report["outline_teeth"] = plushseg::tool::outline_teeth_json(teeth);
       report["neck_splitting"] = plushseg::tool::piece_splitting_json(necks);
     }
-    if (cl.seam_curves == "smooth") report["seam_curves"] = plushseg::tool::seam_curves_json(curves);
+    if (removal && cl.seam_curves == "smooth") report["seam_curves"] = plushseg::tool::seam_curves_json(curves);
     report["final_flattening"] = plushseg::tool::final_flattening_json(finalized, check);
     const plushseg::tool::Piece_units units{millimetres_per_working_unit, sheet_options.allowance};
     report["pieces"] = plushseg::tool::pieces_json(pieces, measures, check, cl.developable, units);

@@ -216,7 +216,8 @@ Json seam_curves_json(const Seam_curve_result& r) {
               {"smoothed", r.smoothed_curves},
               {"kept_hard_or_crease", r.hard_curves},
               {"kept_for_discs", r.kept_curves},
-              {"restored_pieces", r.restored_pieces},
+              {"pieces_that_gave_curves_back", r.restored_pieces},
+              {"curves_given_back", r.undone_curves},
               {"added_vertices", r.added_vertices},
               {"added_faces", r.added_faces}};
 }

@@ -6,6 +6,9 @@
 
 #include <plushseg/pipeline.h>
 
+#include <map>
+#include <set>
+
 namespace plushseg {
 
 PLUSHSEG_DECL std::vector<std::vector<Vertex_index>> working_vertex_chains(
@@ -332,7 +335,8 @@ PLUSHSEG_DECL Seam_curve_result smooth_piece_seams(Prepared_mesh& prepared, Stru
   const internal::Layout_transfer transfer(mesh, pieces);
   std::vector<double> old_delta(pieces.size());
   for (std::size_t p = 0; p < pieces.size(); ++p) old_delta[p] = pieces[p].delta;
-  Seam_curve_result result = smooth_seam_curves(mesh, patch, kept, m.seams, m.seam_vertices, options);
+  auto moved_by = mesh.add_property_map<Face_index, int>("f:moved_by_curve", -1).first;
+  Seam_curve_result result = smooth_seam_curves(mesh, patch, kept, m.seams, m.seam_vertices, options, &moved_by);
 
   // Every piece flattened on the refined mesh from its old layout carried over; a piece that
   // fails, and its neighbours where they took or gave faces, back to the old outline, until
@@ -360,6 +364,9 @@ PLUSHSEG_DECL Seam_curve_result smooth_piece_seams(Prepared_mesh& prepared, Stru
           r = start.empty() ? tester(view, test) : tester(view, test, start);
         else
           r = tester(view, test);
+        // The carried layout is rough where the outline moved (its small new faces): a layout
+        // from scratch often passes where it did not (triceratops: 13 of 52 changed pieces).
+        if (!r.passes && changed[p] && !start.empty()) r = tester(view, test);
         if (!r.passes && !changed[p] && !start.empty()) {  // its old layout, exactly
           r.passes = true;
           r.uv = start;
@@ -372,14 +379,28 @@ PLUSHSEG_DECL Seam_curve_result smooth_piece_seams(Prepared_mesh& prepared, Stru
       });
       return 0;
     });
+    // Each failing piece gives back the faces of the one curve that moved most of its area.
     retest.assign(pieces.size(), 0);
+    std::vector<std::map<int, double>> moved_area(pieces.size());
+    for (Face_index f : mesh.faces())
+      if (patch[f] != original[f] && moved_by[f] >= 0)
+        for (std::size_t q : {patch[f], original[f]})
+          if (failed[q]) moved_area[q][moved_by[f]] += internal::face_area(mesh, f);
+    std::set<int> undone;
+    for (std::size_t q = 0; q < pieces.size(); ++q) {
+      if (!failed[q] || moved_area[q].empty()) continue;
+      restored[q] = 1;
+      undone.insert(std::max_element(moved_area[q].begin(), moved_area[q].end(),
+                                     [](const auto& x, const auto& y) { return x.second < y.second; })
+                        ->first);
+    }
+    result.undone_curves += undone.size();
     bool any = false;
     for (Face_index f : mesh.faces())
-      if ((failed[patch[f]] || failed[original[f]]) && patch[f] != original[f]) {
-        if (failed[patch[f]]) restored[patch[f]] = 1;
-        if (failed[original[f]]) restored[original[f]] = 1;
+      if (patch[f] != original[f] && (undone.count(moved_by[f]) || moved_by[f] < 0)) {
         retest[patch[f]] = retest[original[f]] = 1;
         patch[f] = original[f];
+        moved_by[f] = -1;
         any = true;
       }
     if (!any) break;
@@ -389,6 +410,7 @@ PLUSHSEG_DECL Seam_curve_result smooth_piece_seams(Prepared_mesh& prepared, Stru
   mesh.remove_property_map(kept);
   mesh.remove_property_map(original);
   mesh.remove_property_map(before);
+  mesh.remove_property_map(moved_by);
   timer.lap("seam curves");
   return result;
 }
