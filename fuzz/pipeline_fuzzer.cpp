@@ -64,6 +64,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       plushseg::remove_unneeded_seams(prepared, seams, std::move(local), test, removal).pieces;
   plushseg::straighten_piece_seams(prepared, seams, pieces, test);
   plushseg::split_branching_pieces(prepared, seams, pieces, test);
+  plushseg::smooth_piece_seams(prepared, seams, pieces, test, {}, 1);
   plushseg::finalize_flattening(prepared, seams, pieces, test);
 
   const plushseg::Surface_mesh& mesh = prepared.mesh;
