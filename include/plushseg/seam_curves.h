@@ -20,6 +20,7 @@
 // stays the input face they lie in); split edges copy their parent edge's maps.
 #pragma once
 
+#include <plushseg/curvature.h>
 #include <plushseg/errors.h>
 #include <plushseg/local_seams.h>
 #include <plushseg/patch_view.h>
@@ -150,19 +151,6 @@ inline double dihedral_angle(const Surface_mesh& mesh, Halfedge_index h) {
   return std::acos(std::clamp(n1 * n2 / l, -1.0, 1.0));
 }
 
-// 2π minus the angles at v of its faces (the discrete Gaussian curvature, for an inner vertex).
-inline double angle_defect(const Surface_mesh& mesh, Vertex_index v) {
-  double sum = 0;
-  for (Halfedge_index h : CGAL::halfedges_around_target(mesh.halfedge(v), mesh)) {
-    if (mesh.is_border(h)) return 0;
-    const Vector_3 a = mesh.point(mesh.source(h)) - mesh.point(v);
-    const Vector_3 b = mesh.point(mesh.target(mesh.next(h))) - mesh.point(v);
-    const double l = std::sqrt(a.squared_length() * b.squared_length());
-    if (l > 0) sum += std::acos(std::clamp(a * b / l, -1.0, 1.0));
-  }
-  return 2 * CGAL_PI - sum;
-}
-
 inline double face_area(const Surface_mesh& mesh, Face_index f) {
   const Halfedge_index h = mesh.halfedge(f);
   const Point_3& a = mesh.point(mesh.source(h));
@@ -205,7 +193,8 @@ template <class FacePieceMap>
 bool retrace_segment(Surface_mesh& mesh, FacePieceMap piece, Seam_edge_map seams,
                      const std::vector<Halfedge_index>& segment, std::size_t positive,
                      std::size_t negative, const Seam_curve_options& options,
-                     const Element_maps& maps, std::vector<Face_index>& touched_faces,
+                     const Element_maps& maps, Surface_mesh::Property_map<Vertex_index, double> angle_defect,
+                     std::vector<Face_index>& touched_faces,
                      std::size_t& added_vertices) {
   const std::size_t nv = mesh.number_of_vertices() + mesh.number_of_removed_vertices();
   constexpr int none = -1;
@@ -305,7 +294,7 @@ bool retrace_segment(Surface_mesh& mesh, FacePieceMap piece, Seam_edge_map seams
       else if (dihedral_angle(mesh, h) > options.crease_angle) crease = true;
     }
     if (outer[i]) end = true;
-    if (std::abs(angle_defect(mesh, v)) > options.pinned_angle_defect) crease = true;
+    if (std::abs(angle_defect[v]) > options.pinned_angle_defect) crease = true;
     if (end || crease) fixed[i] = 1;
     creases += crease;
   }
@@ -601,6 +590,10 @@ Seam_curve_result smooth_seam_curves(Surface_mesh& mesh, FacePieceMap piece, Kep
   auto previous = mesh.add_property_map<Face_index, std::size_t>("f:piece_before_curve", 0).first;
   for (Face_index f : mesh.faces()) previous[f] = piece[f];
   const internal::Element_maps maps(mesh);
+  // Cone and saddle points, measured once: the refinement keeps the angles at every old vertex
+  // and adds only flat points (the map is made after `maps`, so new vertices take 0).
+  auto angle_defect = mesh.add_property_map<Vertex_index, double>("v:angle_defect_before_curves", 0.0).first;
+  compute_angle_defect(mesh, angle_defect);
   const std::size_t faces_before = mesh.number_of_faces();
   const auto segments = extract_seam_segments(mesh, seams);
   auto piece_of = [&](Face_index f) {
@@ -625,7 +618,8 @@ Seam_curve_result smooth_seam_curves(Surface_mesh& mesh, FacePieceMap piece, Kep
     }
     std::vector<Face_index> touched;
     std::size_t added = 0;
-    if (!internal::retrace_segment(mesh, piece, seams, segment.halfedges, a, b, options, maps, touched, added)) {
+    if (!internal::retrace_segment(mesh, piece, seams, segment.halfedges, a, b, options, maps, angle_defect,
+                                   touched, added)) {
       ++result.hard_curves;
       continue;
     }
@@ -647,6 +641,7 @@ Seam_curve_result smooth_seam_curves(Surface_mesh& mesh, FacePieceMap piece, Kep
     seams_from_labels(mesh, piece, kept, seams, seam_vertices);
   }
   mesh.remove_property_map(previous);
+  mesh.remove_property_map(angle_defect);
   result.added_faces = mesh.number_of_faces() - faces_before;
   return result;
 }
