@@ -389,15 +389,16 @@ TEST(Tool, SmoothSeamCurvesRefineTheMeshAndTheOutputsFollow) {
     EXPECT_GE(input_face[f], 0);
     EXPECT_LT(input_face[f], static_cast<int>(input.polygons.size()));
   }
-  // --seam-curves edges keeps every seam on the edges: the input mesh as it is.
-  const Tool_run edges =
-      run_tool(test::data_path("triceratops.off") + " -o " + dir.file("edges") + " --seam-curves edges -q", dir);
+  // --seam-curves edges keeps every seam on the edges: the input mesh as it is (a small mesh:
+  // this test runs under the sanitizers too).
+  const std::string fish = test::data_path("fish_low_resolution.obj");
+  const Tool_run edges = run_tool(fish + " -o " + dir.file("edges") + " --seam-curves edges -q", dir);
   ASSERT_EQ(edges.status, 0) << edges.err;
   EXPECT_FALSE(nlohmann::json::parse(read_file(dir.file("edges") + "/report.json")).contains("seam_curves"));
   Surface_mesh on_edges;
   std::ifstream edges_ply(dir.file("edges") + "/segmentation.ply");
   ASSERT_TRUE(CGAL::IO::read_PLY(edges_ply, on_edges));
-  EXPECT_EQ(on_edges.number_of_faces(), input.polygons.size());
+  EXPECT_EQ(on_edges.number_of_faces(), read_polygon_soup_file(fish).polygons.size());
 }
 
 TEST(Tool, RejectsLengthsWithoutAUnitItKnows) {
