@@ -531,8 +531,6 @@ class Layout_transfer {
     return uv;
   }
 
-  int old_piece(Face_index old) const { return old_piece_[old]; }
-
  private:
   // Where point x of old face f goes in its piece's old layout (barycentric in 3D).
   Eigen::Vector2d place(Face_index f, const Point_3& x) const {
