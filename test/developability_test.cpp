@@ -184,6 +184,39 @@ TEST(Flattening, DevelopablePatchesFlattenExactlyAtTrueScale) {
   }
 }
 
+TEST(Flattening, ArapFillPutsTheFreeWedgesOfAFlatPatchBackAroundTheHeldOnes) {
+  Patch_fixture p(flat_disc());
+  const Patch_view v = p.view();
+  const Patch_geometry g(v);
+  // The held wedges (the outer ring) turned and moved; the layout that fits them exactly is
+  // the plane turned and moved the same way, and ARAP's energy there is 0.
+  const Eigen::Rotation2Dd turn(0.7);
+  const Eigen::Vector2d shift(2.0, -1.0);
+  std::vector<Eigen::Vector2d> exact(v.number_of_wedges()), uv(v.number_of_wedges());
+  std::vector<char> held(v.number_of_wedges(), 0);
+  for (const auto& loop : v.boundary_loops())
+    for (Halfedge_index h : loop) held[static_cast<std::size_t>(v.wedge_at_target(h))] = 1;
+  for (std::size_t k = 0; k < v.number_of_wedges(); ++k) {
+    const Point_3& x = v.point(k);
+    exact[k] = turn * Eigen::Vector2d(x.x(), x.y()) + shift;
+    // The free ones start a tenth of the disc's radius off.
+    uv[k] = held[k] ? exact[k] : exact[k] + 0.03 * Eigen::Vector2d(std::sin(7.0 * k), std::cos(5.0 * k));
+  }
+  ASSERT_GT(std::count(held.begin(), held.end(), 0), 20);
+  const std::vector<Eigen::Vector2d> before = uv;
+  ASSERT_TRUE(internal::arap_fill(v, g, uv, held, 40));
+  double worst = 0;
+  for (std::size_t k = 0; k < uv.size(); ++k) {
+    if (held[k]) EXPECT_EQ(uv[k], before[k]) << k;  // untouched, to the bit
+    worst = std::max(worst, (uv[k] - exact[k]).norm());
+  }
+  EXPECT_LT(worst, 1e-6);
+  // Nothing free: nothing to do.
+  std::vector<Eigen::Vector2d> same = exact;
+  EXPECT_TRUE(internal::arap_fill(v, g, same, std::vector<char>(v.number_of_wedges(), 1), 5));
+  EXPECT_EQ(same, exact);
+}
+
 TEST(Flattening, LpfbKeepsEveryBoundaryEdgeAtItsLengthOnCurvedPatches) {
   // A shallow cap: not developable, but LPFB's boundary keeps its 3D lengths exactly.
   Patch_fixture cap(test::polar_patch(8, 20, [](double s, double t) {

@@ -436,6 +436,53 @@ inline Flattening flatten_arap(const Patch_view& patch, const Patch_geometry& g,
   return out;
 }
 
+namespace internal {
+
+// ARAP on the wedges not `held`, the held ones staying where `uv` has them: fills in the part
+// of a layout that a start could not place well (the faces a piece gained when its outline
+// moved) without touching the rest. False if the system could not be solved.
+inline bool arap_fill(const Patch_view& patch, const Patch_geometry& g, std::vector<Eigen::Vector2d>& uv,
+                      const std::vector<char>& held, std::size_t iterations) {
+  const std::size_t n = patch.number_of_wedges();
+  std::vector<int> row(n, -1);
+  int free_count = 0;
+  for (std::size_t k = 0; k < n; ++k)
+    if (!held[k]) row[k] = free_count++;
+  if (free_count == 0) return true;
+  const std::vector<Eigen::Triplet<double>> t = patch_laplacian_entries(patch, g);
+  std::vector<Eigen::Triplet<double>> reduced;
+  std::vector<std::pair<int, std::pair<int, double>>> coupling;  // free row, held wedge, value
+  for (const auto& e : t) {
+    const int r = row[static_cast<std::size_t>(e.row())];
+    if (r < 0) continue;
+    const int c = row[static_cast<std::size_t>(e.col())];
+    if (c >= 0) reduced.emplace_back(r, c, e.value());
+    else coupling.push_back({r, {e.col(), e.value()}});
+  }
+  Eigen::SparseMatrix<double> a(free_count, free_count);
+  a.setFromTriplets(reduced.begin(), reduced.end());
+  Spd_solver solver;
+  if (!solver.compute(a)) return false;
+  Eigen::VectorXd bu, bv;
+  Eigen::MatrixXd rhs(free_count, 2);
+  for (std::size_t it = 0; it < iterations; ++it) {
+    arap_right_hand_side(patch, g, uv, bu, bv);
+    for (std::size_t k = 0; k < n; ++k)
+      if (row[k] >= 0) rhs(row[k], 0) = bu[static_cast<Eigen::Index>(k)], rhs(row[k], 1) = bv[static_cast<Eigen::Index>(k)];
+    for (const auto& [r, entry] : coupling) {
+      rhs(r, 0) -= entry.second * uv[static_cast<std::size_t>(entry.first)].x();
+      rhs(r, 1) -= entry.second * uv[static_cast<std::size_t>(entry.first)].y();
+    }
+    const Eigen::MatrixXd x = solver.solve(rhs);
+    if (!x.allFinite()) return false;
+    for (std::size_t k = 0; k < n; ++k)
+      if (row[k] >= 0) uv[k] = Eigen::Vector2d(x(row[k], 0), x(row[k], 1));
+  }
+  return true;
+}
+
+}  // namespace internal
+
 struct Lpfb_options {
   /// Newton iterations for the boundary angles.
   std::size_t max_newton_iterations = 50;

@@ -496,9 +496,14 @@ class Layout_transfer {
         from[k] = old_piece_[old];
       }
     }
-    // Each neighbour's part turned and moved onto p's layout, wedge by wedge, so that the old
-    // seam edge nearest it lands on itself: layouts cut apart disagree along their seam by
-    // a fraction of an edge, so a fit over several shared vertices would not do.
+    // Wedges p's old layout placed stay; the rest is unfolded, then relaxed by ARAP.
+    std::vector<char> held(from.size());
+    for (std::size_t k = 0; k < from.size(); ++k) held[k] = from[k] == static_cast<int>(p);
+    unfold_gained_faces(view, p, uv, from);
+    // What unfolding did not reach: each neighbour's part turned and moved onto p's layout,
+    // wedge by wedge, so that the old seam edge nearest it lands on itself: layouts cut apart
+    // disagree along their seam by a fraction of an edge, so a fit over several shared
+    // vertices would not do.
     std::map<int, std::vector<std::size_t>> foreign;
     for (std::size_t k = 0; k < from.size(); ++k)
       if (from[k] != static_cast<int>(p)) foreign[from[k]].push_back(k);
@@ -528,10 +533,64 @@ class Layout_transfer {
         uv[k] = pa + Eigen::Rotation2Dd(angle) * (uv[k] - qa);
       }
     }
+    const Patch_geometry g(view);
+    std::vector<Eigen::Vector2d> filled = uv;
+    if (arap_fill(view, g, filled, held, 8)) uv = std::move(filled);
     return uv;
   }
 
  private:
+  // The faces p gained from its neighbours laid out one by one across an edge already in
+  // place, each with its own 3D shape: the strip a curve gains is a few faces wide, and the
+  // neighbour's layout, turned onto p's, fits it only to a fraction of an edge (bear: start δ
+  // up to 0.9, seam lengths off by up to 20 %).
+  void unfold_gained_faces(const Patch_view& view, std::size_t p, std::vector<Eigen::Vector2d>& uv,
+                           std::vector<int>& from) const {
+    const int own = static_cast<int>(p);
+    double orientation = 0;
+    const std::size_t nf = view.number_of_faces();
+    for (std::size_t i = 0; i < nf; ++i) {
+      const auto& w = view.wedges(i);
+      const std::size_t a = static_cast<std::size_t>(w[0]), b = static_cast<std::size_t>(w[1]),
+                        c = static_cast<std::size_t>(w[2]);
+      if (from[a] != own || from[b] != own || from[c] != own) continue;
+      const Eigen::Vector2d e1 = uv[b] - uv[a], e2 = uv[c] - uv[a];
+      orientation += e1.x() * e2.y() - e1.y() * e2.x();
+    }
+    const double sign = orientation < 0 ? -1.0 : 1.0;
+    std::vector<char> placed(from.size());
+    for (std::size_t k = 0; k < from.size(); ++k) placed[k] = from[k] == own;
+    for (bool progress = true; progress;) {
+      progress = false;
+      for (std::size_t i = 0; i < nf; ++i) {
+        const auto& w = view.wedges(i);
+        int missing = -1, count = 0;
+        for (int c = 0; c < 3; ++c)
+          if (!placed[static_cast<std::size_t>(w[c])]) missing = c, ++count;
+        if (count != 1) continue;
+        // Corners a, b placed, in the face's order; c goes where the 3D triangle puts it.
+        const std::size_t a = static_cast<std::size_t>(w[(missing + 1) % 3]),
+                          b = static_cast<std::size_t>(w[(missing + 2) % 3]),
+                          c = static_cast<std::size_t>(w[missing]);
+        const Point_3 &pa = mesh_.point(view.vertex(a)), &pb = mesh_.point(view.vertex(b)),
+                      &pc = mesh_.point(view.vertex(c));
+        const Vector_3 ab = pb - pa, ac = pc - pa;
+        const double lab = std::sqrt(ab.squared_length());
+        if (!(lab > 0)) continue;
+        const double along = (ab * ac) / lab, across = std::sqrt(CGAL::cross_product(ab, ac).squared_length()) / lab;
+        const Eigen::Vector2d d = uv[b] - uv[a];
+        const double scale = d.norm() / lab;
+        if (!(scale > 0)) continue;
+        const Eigen::Vector2d x = d / d.norm(), y(-x.y() * sign, x.x() * sign);
+        // The face runs a → b → c, counter-clockwise when the layout is.
+        uv[c] = uv[a] + scale * (along * x + across * y);
+        placed[c] = 1;
+        from[c] = own;
+        progress = true;
+      }
+    }
+  }
+
   // Where point x of old face f goes in its piece's old layout (barycentric in 3D).
   Eigen::Vector2d place(Face_index f, const Point_3& x) const {
     const auto& c = corners_[f];

@@ -342,6 +342,8 @@ PLUSHSEG_DECL Seam_curve_result smooth_piece_seams(Prepared_mesh& prepared, Stru
   // fails, and its neighbours where they took or gave faces, back to the old outline, until
   // all pass. A piece on its old outline keeps its old layout, which passed.
   const Developability_options test = internal::stage_test(patch_options);
+  Developable_patch_options stiff_options = patch_options;  // 16 times: hardly more
+  stiff_options.arap_run_length_weight *= 4;
   std::vector<char> retest(pieces.size(), 1), restored(pieces.size(), 0);
   for (;;) {
     std::vector<std::vector<Face_index>> faces(pieces.size());
@@ -359,14 +361,28 @@ PLUSHSEG_DECL Seam_curve_result smooth_piece_seams(Prepared_mesh& prepared, Stru
         const std::size_t p = todo[i];
         const Patch_view view(mesh, m.seams, m.seam_vertices, faces[p]);
         const std::vector<Eigen::Vector2d> start = transfer.start(view, p, before);
-        Developability_result r;
-        if constexpr (supports_warm_start<std::decay_t<decltype(tester)>>::value)
-          r = start.empty() ? tester(view, test) : tester(view, test, start);
-        else
-          r = tester(view, test);
-        // The carried layout is rough where the outline moved (its small new faces): a layout
-        // from scratch often passes where it did not (triceratops: 13 of 52 changed pieces).
-        if (!r.passes && changed[p] && !start.empty()) r = tester(view, test);
+        // From the carried layout, then from scratch: the carried one is rough where the
+        // outline moved, and a layout from scratch often passes where it did not
+        // (triceratops: 13 of 52 changed pieces).
+        auto attempt = [&](const auto& t) {
+          Developability_result out;
+          if constexpr (supports_warm_start<std::decay_t<decltype(t)>>::value)
+            out = start.empty() ? t(view, test) : t(view, test, start);
+          else
+            out = t(view, test);
+          if (!out.passes && changed[p] && !start.empty()) out = t(view, test);
+          return out;
+        };
+        Developability_result r = attempt(tester);
+        // The pieces removal left pass only just (δ and seam lengths both near their limits),
+        // and ARAP with seam springs reaches a passing layout or not depending on the springs'
+        // stiffness more than on the outline: stiffer springs give a second chance (bear: 26
+        // more of 178 curves kept).
+        if (!r.passes && changed[p] && patch_options.tester == Tester_kind::arap)
+          internal::with_tester(stiff_options, [&](const auto& stiff) {
+            r = attempt(stiff);
+            return 0;
+          });
         if (!r.passes && !changed[p] && !start.empty()) {  // its old layout, exactly
           r.passes = true;
           r.uv = start;
