@@ -361,28 +361,26 @@ PLUSHSEG_DECL Seam_curve_result smooth_piece_seams(Prepared_mesh& prepared, Stru
         const std::size_t p = todo[i];
         const Patch_view view(mesh, m.seams, m.seam_vertices, faces[p]);
         const std::vector<Eigen::Vector2d> start = transfer.start(view, p, before);
-        // From the carried layout, then from scratch: the carried one is rough where the
-        // outline moved, and a layout from scratch often passes where it did not
-        // (triceratops: 13 of 52 changed pieces).
-        auto attempt = [&](const auto& t) {
-          Developability_result out;
-          if constexpr (supports_warm_start<std::decay_t<decltype(t)>>::value)
-            out = start.empty() ? t(view, test) : t(view, test, start);
-          else
-            out = t(view, test);
-          if (!out.passes && changed[p] && !start.empty()) out = t(view, test);
-          return out;
-        };
-        Developability_result r = attempt(tester);
         // The pieces removal left pass only just (δ and seam lengths both near their limits),
-        // and ARAP with seam springs reaches a passing layout or not depending on the springs'
-        // stiffness more than on the outline: stiffer springs give a second chance (bear: 26
-        // more of 178 curves kept).
-        if (!r.passes && changed[p] && patch_options.tester == Tester_kind::arap)
-          internal::with_tester(stiff_options, [&](const auto& stiff) {
-            r = attempt(stiff);
-            return 0;
-          });
+        // and whether ARAP with seam springs reaches a passing layout of the new outline
+        // depends on the start and on the springs' stiffness more than on the outline. So the
+        // carried layout, with the springs as they were and then four times stiffer, then the
+        // same two from scratch, which pass now and then where the carried layout, rough where
+        // the outline moved, did not. Bear: 95 of 178 curves went back with the first try
+        // alone, 58 with all four; the cheap second try passes a quarter of the time and goes
+        // before the costly ones from scratch, which pass one time in ten.
+        Developability_result r;
+        const bool warm = !start.empty();
+        auto from_start = [&](const auto& t) {
+          if constexpr (supports_warm_start<std::decay_t<decltype(t)>>::value) return warm ? t(view, test, start) : t(view, test);
+          else return t(view, test);
+        };
+        const bool stiffer = changed[p] && warm && patch_options.tester == Tester_kind::arap;
+        auto from_scratch = [&](const auto& t) { return t(view, test); };
+        r = from_start(tester);
+        if (!r.passes && stiffer) r = internal::with_tester(stiff_options, from_start);
+        if (!r.passes && changed[p] && warm) r = tester(view, test);
+        if (!r.passes && stiffer) r = internal::with_tester(stiff_options, from_scratch);
         if (!r.passes && !changed[p] && !start.empty()) {  // its old layout, exactly
           r.passes = true;
           r.uv = start;
