@@ -238,6 +238,56 @@ TEST(SeamCurves, AJaggedCircleBecomesTheCircle) {
   }
 }
 
+TEST(SeamCurves, MovedFacesNameTheirCurvePartInOrderAlongTheCurve) {
+  const Vector_3 normal(0.2, 0.1, 1.0);
+  const auto label = [&](const Point_3& c) { return (c - CGAL::ORIGIN) * normal > 0.13 ? 1u : 0u; };
+  {  // Whole curves (the default): one part.
+    Labelled_sphere s(label);
+    auto moved = s.mesh.add_property_map<Face_index, int>("f:moved", -1).first;
+    const Seam_curve_result r = smooth_seam_curves(s.mesh, s.piece, s.kept, s.seams, s.seam_vertices, {}, &moved);
+    EXPECT_EQ(r.curve_parts, 1u);
+    std::size_t count = 0;
+    for (Face_index f : s.mesh.faces())
+      if (moved[f] >= 0) {
+        EXPECT_EQ(moved[f], 0);
+        ++count;
+      }
+    EXPECT_GT(count, 0u);
+  }
+  Labelled_sphere s(label);
+  const std::size_t edges = static_cast<std::size_t>(std::count_if(
+      s.mesh.edges().begin(), s.mesh.edges().end(), [&](Edge_index e) { return s.seams[e]; }));
+  auto moved = s.mesh.add_property_map<Face_index, int>("f:moved", -1).first;
+  Seam_curve_options options;
+  options.part_edges = 12;
+  const Seam_curve_result r = smooth_seam_curves(s.mesh, s.piece, s.kept, s.seams, s.seam_vertices, options, &moved);
+  EXPECT_EQ(r.curve_parts, (edges + 6) / 12);
+  ASSERT_GE(r.curve_parts, 3u);
+  // Each part's faces lie together, and the parts follow each other around the circle.
+  const Vector_3 z = normal / std::sqrt(normal.squared_length());
+  const Vector_3 x = CGAL::cross_product(z, Vector_3(0, 1, 0)), y = CGAL::cross_product(z, x);
+  std::vector<Vector_3> sum(r.curve_parts, CGAL::NULL_VECTOR);
+  for (Face_index f : s.mesh.faces())
+    if (moved[f] >= 0) {
+      ASSERT_LT(static_cast<std::size_t>(moved[f]), r.curve_parts);
+      sum[static_cast<std::size_t>(moved[f])] = sum[static_cast<std::size_t>(moved[f])] + (s.centroid(f) - CGAL::ORIGIN);
+    }
+  std::vector<double> angle;
+  for (const Vector_3& v : sum) {
+    ASSERT_GT(v.squared_length(), 0);  // every part moved faces
+    angle.push_back(std::atan2(v * y, v * x));
+  }
+  // Steps between consecutive parts all turn the same way, by about a part's share of 2π.
+  int forward = 0;
+  for (std::size_t k = 0; k < angle.size(); ++k) {
+    double step = angle[(k + 1) % angle.size()] - angle[k];
+    step = std::remainder(step, 2 * CGAL_PI);
+    EXPECT_NEAR(std::abs(step), 2 * CGAL_PI / static_cast<double>(angle.size()), 0.5 * 2 * CGAL_PI / static_cast<double>(angle.size())) << k;
+    forward += step > 0 ? 1 : -1;
+  }
+  EXPECT_EQ(std::abs(forward), static_cast<int>(angle.size()));
+}
+
 TEST(SeamCurves, JunctionsStayAndThreeSectorsStayDiscs) {
   // Three sectors around the z axis: three seams from pole to pole, meeting at two junctions.
   Labelled_sphere s([](const Point_3& c) {

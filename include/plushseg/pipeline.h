@@ -260,7 +260,8 @@ PLUSHSEG_DECL Piece_splitting_result split_branching_pieces(Prepared_mesh& prepa
 /// Stage 9e after split_branching_pieces(): the seams between pieces re-traced as smooth
 /// curves off the mesh's edges, the working mesh refined along them (seam_curves.h), and every
 /// piece flattened again with the same tester and threshold; a piece that no longer passes
-/// gets its old outline back, with its neighbours' sides of it. Hard seams and the seams
+/// gives back its curves (or parts of them, Seam_curve_options::part_edges), the one that
+/// moved most of its area first, until it passes; on its old outline it keeps its old layout. Hard seams and the seams
 /// inside a piece keep their edges. Adds vertices (with "v:input_point" interpolated and no
 /// "v:input_index") and faces (with their parent's "f:input_index") to the working mesh;
 /// updates "e:seam", "v:seam" and "f:patch". Deterministic for any `threads`.

@@ -60,6 +60,12 @@ struct Seam_curve_options {
   /// the seams pass through the surface's cone and saddle points on purpose (their curvature
   /// goes into the cut), and a piece that took such a point inside would no longer flatten.
   double pinned_angle_defect = 0.05;
+  /// `moved_by` numbers parts of a curve of about this many edges of its old path, so that a
+  /// caller can undo a curve where it hurts and keep the rest; 0: whole curves. With 12,
+  /// smooth_piece_seams() leaves bear's longest seam (60 edges) at jaggedness 1.25 instead of
+  /// 1.30, but gives back more parts in more rounds: the whole pipeline 1.38 times the edge
+  /// seams' time instead of 1.27, over issue 17's 1.3.
+  std::size_t part_edges = 0;
 };
 
 struct Seam_curve_result {
@@ -68,9 +74,11 @@ struct Seam_curve_result {
   std::size_t hard_curves = 0;      ///< kept: a hard seam, or a crease all along
   std::size_t kept_curves = 0;      ///< kept: a piece would not have stayed a disc
   /// smooth_piece_seams(): pieces that failed the developability test on their new outline
-  /// and gave back curves (each time the one that moved most of their area) until they passed.
+  /// and gave back curve parts (each time the one that moved most of their area) until they
+  /// passed.
   std::size_t restored_pieces = 0;
-  std::size_t undone_curves = 0;  ///< smooth_piece_seams(): curves given back to their edges
+  std::size_t undone_curves = 0;  ///< smooth_piece_seams(): curve parts given back to their edges
+  std::size_t curve_parts = 0;    ///< parts `moved_by` numbers (Seam_curve_options::part_edges)
   std::size_t added_vertices = 0;
   std::size_t added_faces = 0;
 };
@@ -631,8 +639,10 @@ void seams_from_labels(const Surface_mesh& mesh, FacePieceMap piece, KeptEdgeMap
 /// `seams`); `kept` marks the seams that stay on their edges whatever the labels (the hard
 /// seams and the seams inside a piece); both gain the new elements. `seams` and
 /// `seam_vertices` are rewritten. `moved_by`, when given (a map whose default is −1), receives
-/// for every face that changed piece the number of the curve that moved it (curves numbered
-/// from 0 in the order they are re-traced), so that a caller can undo one curve. Deterministic.
+/// for every face that changed piece the number of the curve part that moved it: each curve
+/// is cut into parts of about `options.part_edges` edges of its old path (a face belongs to
+/// the part whose stretch of the old path is nearest it), numbered from 0 in the order the
+/// curves are re-traced, so that a caller can undo a curve, or a part of it. Deterministic.
 /// \throw Topology_error if the mesh is not a triangle mesh.
 template <class FacePieceMap, class KeptEdgeMap>
 Seam_curve_result smooth_seam_curves(Surface_mesh& mesh, FacePieceMap piece, KeptEdgeMap kept,
@@ -673,6 +683,10 @@ Seam_curve_result smooth_seam_curves(Surface_mesh& mesh, FacePieceMap piece, Kep
       ++result.hard_curves;
       continue;
     }
+    // The old path, before the refinement splits it, for the parts of the curve.
+    std::vector<Point_3> old_path;
+    old_path.push_back(mesh.point(mesh.source(segment.halfedges.front())));
+    for (Halfedge_index h : segment.halfedges) old_path.push_back(mesh.point(mesh.target(h)));
     std::vector<Face_index> touched;
     std::size_t added = 0;
     if (!internal::retrace_segment(mesh, piece, seams, segment.halfedges, a, b, options, maps, angle_defect,
@@ -683,11 +697,24 @@ Seam_curve_result smooth_seam_curves(Surface_mesh& mesh, FacePieceMap piece, Kep
     result.added_vertices += added;
     seams_from_labels(mesh, piece, kept, seams, seam_vertices);
     if (is_disc(a) && is_disc(b)) {
+      const std::size_t edges = segment.halfedges.size();
+      const std::size_t parts =
+          options.part_edges == 0 ? 1 : std::max<std::size_t>(1, (edges + options.part_edges / 2) / options.part_edges);
       for (Face_index f : touched)
         if (previous[f] != piece[f]) {
-          if (moved_by) (*moved_by)[f] = static_cast<int>(result.smoothed_curves);
+          if (moved_by) {
+            const Halfedge_index h = mesh.halfedge(f);
+            const Point_3 c = CGAL::centroid(mesh.point(mesh.source(h)), mesh.point(mesh.target(h)),
+                                             mesh.point(mesh.target(mesh.next(h))));
+            std::size_t nearest = 0;
+            for (std::size_t k = 1; k < old_path.size(); ++k)
+              if (CGAL::squared_distance(c, old_path[k]) < CGAL::squared_distance(c, old_path[nearest])) nearest = k;
+            const std::size_t part = std::min(parts - 1, nearest * parts / old_path.size());
+            (*moved_by)[f] = static_cast<int>(result.curve_parts + part);
+          }
           previous[f] = piece[f];
         }
+      result.curve_parts += parts;
       ++result.smoothed_curves;
       continue;
     }

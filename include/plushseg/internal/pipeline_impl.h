@@ -393,7 +393,8 @@ PLUSHSEG_DECL Seam_curve_result smooth_piece_seams(Prepared_mesh& prepared, Stru
       });
       return 0;
     });
-    // Each failing piece gives back the faces of the one curve that moved most of its area.
+    // Each failing piece gives back the faces of the one curve (or curve part, with
+    // Seam_curve_options::part_edges) that moved most of its area.
     retest.assign(pieces.size(), 0);
     std::vector<std::map<int, double>> moved_area(pieces.size());
     for (Face_index f : mesh.faces())
