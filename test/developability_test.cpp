@@ -217,6 +217,44 @@ TEST(Flattening, ArapFillPutsTheFreeWedgesOfAFlatPatchBackAroundTheHeldOnes) {
   EXPECT_EQ(same, exact);
 }
 
+TEST(Flattening, ReweightingLowersTheWorstAreaChangeWhereArapLeftItOnSmallFaces) {
+  // A cap whose outer ring is thin: its faces are a tenth of the others' area, cheap for ARAP
+  // to distort, and the worst area change lands there.
+  Patch_fixture cap(test::polar_patch(8, 24, [](double s, double t) {
+    const double a = 0.6 * (s <= 7.0 / 8 ? s : 7.0 / 8 + 0.1 * (s - 7.0 / 8));
+    return Point_3(std::sin(a) * std::cos(t), std::sin(a) * std::sin(t), std::cos(a));
+  }));
+  const Patch_view v = cap.view();
+  const Patch_geometry g(v);
+  const Flattening start = flatten_lscm(v, g);
+  ASSERT_TRUE(start.ok);
+  auto worst_change = [&](const std::vector<Eigen::Vector2d>& uv, std::size_t* where = nullptr) {
+    double worst = 0;
+    for (std::size_t f = 0; f < v.number_of_faces(); ++f) {
+      const double c = std::abs(flattened_area(v, uv, f) / g.area[f] - 1);
+      if (c > worst && where) *where = f;
+      worst = std::max(worst, c);
+    }
+    return worst;
+  };
+  Arap_options plain;
+  const Flattening a = flatten_arap(v, g, start.uv, plain);
+  ASSERT_TRUE(a.ok);
+  std::size_t where = 0;
+  const double before = worst_change(a.uv, &where);
+  const double mean_area = g.total_area / static_cast<double>(v.number_of_faces());
+  EXPECT_LT(g.area[where], 0.5 * mean_area);  // the premise: the worst face is a small one
+  Arap_options reweighted = plain;
+  reweighted.reweight_rounds = 4;
+  const Flattening b = flatten_arap(v, g, start.uv, reweighted);
+  ASSERT_TRUE(b.ok);
+  EXPECT_LT(worst_change(b.uv), 0.8 * before);
+  for (std::size_t f = 0; f < v.number_of_faces(); ++f) EXPECT_GT(flattened_area(v, b.uv, f), 0) << f;
+  // Iterations the monitor ends are not re-weighted: the layout is plain ARAP's, to the bit.
+  const Flattening_monitor at_five = [](const std::vector<Eigen::Vector2d>&, std::size_t it) { return it == 5; };
+  EXPECT_EQ(flatten_arap(v, g, start.uv, reweighted, at_five).uv, flatten_arap(v, g, start.uv, plain, at_five).uv);
+}
+
 TEST(Flattening, LpfbKeepsEveryBoundaryEdgeAtItsLengthOnCurvedPatches) {
   // A shallow cap: not developable, but LPFB's boundary keeps its 3D lengths exactly.
   Patch_fixture cap(test::polar_patch(8, 20, [](double s, double t) {

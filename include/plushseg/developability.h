@@ -284,7 +284,7 @@ class Arap_tester {
       Flattening start = flatten_lscm(p, g);
       if (!start.ok) return start;
       const std::vector<Run_target> r = runs(p);
-      return flatten_arap(p, g, std::move(start.uv), options, decision_monitor(p, g, test, r, run_tolerance),
+      return flatten_arap(p, g, std::move(start.uv), arap_options(test), decision_monitor(p, g, test, r, run_tolerance),
                           {}, run_length_weight, r);
     });
   }
@@ -298,9 +298,17 @@ class Arap_tester {
                                 [&](const Patch_view& p, const Patch_geometry& g,
                                     Developability_result&) {
       const std::vector<Run_target> r = runs(p);
-      return flatten_arap(p, g, start, options, decision_monitor(p, g, test, r, run_tolerance), {},
+      return flatten_arap(p, g, start, arap_options(test), decision_monitor(p, g, test, r, run_tolerance), {},
                           run_length_weight, r);
     });
+  }
+
+ private:
+  // Re-weighting rounds (Arap_options::reweight_rounds) only while a face is beyond h.
+  Arap_options arap_options(const Developability_options& test) const {
+    Arap_options o = options;
+    o.reweight_above = std::max(o.reweight_above, test.threshold);
+    return o;
   }
 };
 

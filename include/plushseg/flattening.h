@@ -280,11 +280,35 @@ inline Flattening flatten_lscm(const Patch_view& patch, const Patch_geometry& g)
   return out;
 }
 
+/// Signed 2D area of face `f` of the patch under `uv`.
+inline double flattened_area(const Patch_view& patch, const std::vector<Eigen::Vector2d>& uv,
+                             std::size_t f) {
+  const auto& w = patch.wedges(f);
+  const Eigen::Vector2d a = uv[w[1]] - uv[w[0]], b = uv[w[2]] - uv[w[0]];
+  return (a.x() * b.y() - a.y() * b.x()) / 2;
+}
+
 struct Arap_options {
   std::size_t iterations = 20;
   /// Stop early when no coordinate moves by more than this fraction of √(patch area) (the
   /// area change then moves by about as much, far below the thresholds that matter).
   double tolerance = 1e-6;
+  /// Rounds of re-weighting after iterations that the monitor did not stop. ARAP weighs a
+  /// face by its cotangents, so the energy of a given relative area change grows with the
+  /// face's area, while the developability test bounds every face's relative change alike: a
+  /// small face (such as the corners the seam-curve refinement cuts off faces) is the cheapest
+  /// to distort and is where a layout fails. Each round multiplies the weights of the faces
+  /// whose |area change| is within `reweight_share` of the worst by `reweight_factor` and
+  /// iterates on from the layout reached (iteratively reweighted least squares towards the
+  /// largest change, which the test measures). 0: plain ARAP. Bear's smoothed seam curves:
+  /// 7 of 184 given back with 4 rounds instead of 58 without.
+  std::size_t reweight_rounds = 0;
+  double reweight_factor = 4;
+  double reweight_share = 0.5;
+  /// Rounds run only while the worst |area change| exceeds this: callers set their test's h,
+  /// below which a layout has nothing to gain from them (iterations that did not reach the
+  /// seams' lengths, say).
+  double reweight_above = 0;
 };
 
 /// A length the flattening should give the segment between two wedges (a spring pulling the
@@ -342,11 +366,21 @@ using Flattening_monitor = std::function<bool(const std::vector<Eigen::Vector2d>
 /// taken from the previous iteration, so the solve stays linear.
 /// `runs`, when given, adds such springs for every edge of every run, re-aimed each iteration
 /// at the run's length (Run_target).
+/// With Arap_options::reweight_rounds, iterations the monitor did not stop are followed by
+/// re-weighted ones (see there).
 inline Flattening flatten_arap(const Patch_view& patch, const Patch_geometry& g,
                                std::vector<Eigen::Vector2d> start, const Arap_options& options = {},
                                const Flattening_monitor& monitor = {},
                                std::vector<Length_target> lengths = {},
-                               double length_weight = 0, const std::vector<Run_target>& runs = {}) {
+                               double length_weight = 0, const std::vector<Run_target>& runs = {});
+
+namespace internal {
+// flatten_arap()'s iterations on the weights `g` gives; `stopped`: the monitor ended them.
+inline Flattening arap_iterations(const Patch_view& patch, const Patch_geometry& g,
+                                  std::vector<Eigen::Vector2d> start, const Arap_options& options,
+                                  const Flattening_monitor& monitor, std::vector<Length_target> lengths,
+                                  double length_weight, const std::vector<Run_target>& runs, bool& stopped) {
+  stopped = false;
   std::vector<std::size_t> run_start;  // index in `lengths` of each run's first edge
   for (const Run_target& r : runs) {
     run_start.push_back(lengths.size());
@@ -430,9 +464,40 @@ inline Flattening flatten_arap(const Patch_view& patch, const Patch_geometry& g,
     if (moved < step_tolerance) break;
     stop = monitor && monitor(uv, it + 1);
   }
+  stopped = stop;
   out.uv = std::move(uv);
   out.ok = internal::all_finite(out.uv);
   if (!out.ok) out.message = "ARAP produced non-finite coordinates";
+  return out;
+}
+}  // namespace internal
+
+inline Flattening flatten_arap(const Patch_view& patch, const Patch_geometry& g,
+                               std::vector<Eigen::Vector2d> start, const Arap_options& options,
+                               const Flattening_monitor& monitor, std::vector<Length_target> lengths,
+                               double length_weight, const std::vector<Run_target>& runs) {
+  bool stopped = false;
+  Flattening out =
+      internal::arap_iterations(patch, g, std::move(start), options, monitor, lengths, length_weight, runs, stopped);
+  if (options.reweight_rounds == 0 || stopped || !out.ok) return out;
+  Patch_geometry weighted = g;  // the monitor still measures on `g`: only the weights change
+  std::vector<double> change(patch.number_of_faces(), 0.0);
+  for (std::size_t round = 0; round < options.reweight_rounds; ++round) {
+    double worst = 0;
+    for (std::size_t f = 0; f < change.size(); ++f) {
+      change[f] = g.area[f] > 0 ? std::abs(flattened_area(patch, out.uv, f) / g.area[f] - 1) : 0.0;
+      worst = std::max(worst, change[f]);
+    }
+    if (!(worst > options.reweight_above)) break;
+    for (std::size_t f = 0; f < change.size(); ++f)
+      if (change[f] >= options.reweight_share * worst)
+        for (double& c : weighted.cotangent[f]) c *= options.reweight_factor;
+    Flattening next = internal::arap_iterations(patch, weighted, out.uv, options, monitor, lengths, length_weight,
+                                                runs, stopped);
+    if (!next.ok) break;
+    out = std::move(next);
+    if (stopped) break;
+  }
   return out;
 }
 
@@ -676,14 +741,6 @@ inline Flattening flatten_lpfb(const Patch_view& patch, const Patch_geometry& g,
   Flattening boundary = lpfb_boundary(patch, g, options);
   if (!boundary.ok) return boundary;
   return flatten_interior(patch, g, boundary.uv, options.interior_arap_iterations);
-}
-
-/// Signed 2D area of face `f` of the patch under `uv`.
-inline double flattened_area(const Patch_view& patch, const std::vector<Eigen::Vector2d>& uv,
-                             std::size_t f) {
-  const auto& w = patch.wedges(f);
-  const Eigen::Vector2d a = uv[w[1]] - uv[w[0]], b = uv[w[2]] - uv[w[0]];
-  return (a.x() * b.y() - a.y() * b.x()) / 2;
 }
 
 }  // namespace plushseg
