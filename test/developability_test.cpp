@@ -822,8 +822,10 @@ TEST(SeamCurves, OnTriceratopsThePiecesStayValidAndTheSameForAnyThreadCount) {
   const Seam_curve_result r1 = smooth_piece_seams(one.prepared, one.structural, one.pieces, options, {}, 1);
   const Seam_curve_result r2 = smooth_piece_seams(two.prepared, two.structural, two.pieces, options, {}, 2);
   Surface_mesh& mesh = one.prepared.mesh;
-  // Some seams came off the edges and stayed off.
+  // Some seams came off the edges and most stayed off: with the re-weighted layouts 12 of
+  // 162 curves go back, 36 without.
   EXPECT_GT(r1.smoothed_curves, 0u);
+  EXPECT_LT(5 * r1.undone_curves, r1.smoothed_curves);
   EXPECT_LT(r1.restored_pieces, one.pieces.size());
   EXPECT_EQ(mesh.number_of_vertices(), vertices + r1.added_vertices);
   EXPECT_EQ(mesh.number_of_faces(), faces + r1.added_faces);
@@ -852,8 +854,15 @@ TEST(SeamCurves, OnTriceratopsThePiecesStayValidAndTheSameForAnyThreadCount) {
     EXPECT_EQ(two.pieces[p].faces, one.pieces[p].faces);
     EXPECT_EQ(two.pieces[p].uv, one.pieces[p].uv);
   }
-  // The final flattening runs on the refined mesh and keeps its promises.
+  // The final flattening runs on the refined mesh and keeps its promises. Its scraps' unions
+  // fail on the refinement's small faces as the curves' layouts did: with the re-weighting it
+  // takes more of them in (8 here) than without (the other copy).
+  Final_flattening_options plain;
+  plain.arap_reweight_rounds = 0;
+  const Final_flattening_result without = finalize_flattening(two.prepared, two.structural, two.pieces, options, plain);
   const Final_flattening_result f = finalize_flattening(one.prepared, one.structural, one.pieces, options);
+  EXPECT_GT(f.absorbed_small, without.absorbed_small);
+  EXPECT_EQ(f.split_pieces, 0u);  // every moved outline's seams were checked to follow
   EXPECT_LE(f.worst_delta, options.local.test.threshold);
   EXPECT_LE(f.worst_mismatch_after, Final_flattening_options().max_mismatch);
   expect_partition_into_discs(mesh, one.pieces);

@@ -459,6 +459,9 @@ TEST(FinalFlattening, KeepsAPassingIterateWhereTheLastOneLeavesH) {
   // Soft springs: the rim settles 0.2 % short, never reaching run_tolerance, and δ, after
   // falling, creeps up again over the last iterations.
   options.length_weight = 1;
+  // Re-weighting rounds after the 100 iterations reach run_tolerance within this h: the
+  // fallback is what is tested here.
+  options.arap_reweight_rounds = 0;
   Arap_options arap;
   arap.iterations = options.interior_iterations;
   arap.tolerance = 1e-9;

@@ -39,6 +39,11 @@ struct Final_flattening_options {
   double run_tolerance = 0.001;
   /// Stiffness of the run springs, relative to the mean cotangent weight.
   double length_weight = 20;
+  /// Arap_options::reweight_rounds for equalising, and (finalize_flattening()) at least as many
+  /// for the tester that lays pieces out afresh and tests the scraps' unions. All of them fail
+  /// first on small faces, such as the corners the seam curves cut off: with them the nine
+  /// models' scraps taken in rise from 11 to 57 (armadillo: 230 pieces → 165).
+  std::size_t arap_reweight_rounds = 4;
   /// finalize_pieces(): the two sides of every seam must agree to this (relative).
   double max_mismatch = 0.005;
   /// finalize_pieces(): how many times pieces that cannot follow are split.
@@ -113,6 +118,51 @@ inline double worst_seam_mismatch(const Surface_mesh& mesh, Seam_edge_map seams,
   return worst;
 }
 
+
+// One piece's layout `uv` with every side of every seam segment pulled to its 3D length (the
+// work equalize_seam_lengths() does on each piece): the attempt, measured by the test, and
+// whether ARAP gave a layout at all. Pulling the runs all the way to run_tolerance can take a
+// face just past h where an iterate on the way had every run within half the allowed mismatch
+// and every face within h: the one of those with the smallest run error is returned instead
+// when the end fails (bear: 11 pieces were split for want of it, none are with it).
+inline Developability_result equalised_layout(const Patch_view& view, const std::vector<Eigen::Vector2d>& uv,
+                                              const Final_flattening_options& options, bool& flattened) {
+  const Patch_geometry g(view);
+  const std::vector<Run_target> runs = boundary_run_targets(view);
+  auto run_error = [&runs](const std::vector<Eigen::Vector2d>& layout) { return worst_run_error(runs, layout); };
+  Arap_options arap;
+  arap.iterations = options.interior_iterations;
+  arap.tolerance = 1e-9;
+  arap.reweight_rounds = options.arap_reweight_rounds;
+  arap.reweight_above = options.test.threshold;
+  std::vector<Eigen::Vector2d> fallback;
+  double fallback_error = std::min(run_error(uv), options.max_mismatch / 2);
+  const Flattening_monitor runs_reached = [&](const std::vector<Eigen::Vector2d>& layout, std::size_t iteration) {
+    const double error = run_error(layout);
+    if (iteration > 0 && error < fallback_error) {
+      const Layout_area_change change = layout_area_change(view, g, options.test, layout);
+      if (!change.flipped && change.worst <= options.test.threshold) {
+        fallback = layout;
+        fallback_error = error;
+      }
+    }
+    return iteration > 0 && options.run_tolerance > 0 && error <= options.run_tolerance;
+  };
+  Flattening flat = flatten_arap(view, g, uv, arap, runs_reached, {}, options.length_weight, runs);
+  flattened = flat.ok;
+  Developability_result check;
+  if (flat.ok) {
+    check.uv = std::move(flat.uv);
+    measure_flattening(view, g, options.test, check);
+  }
+  if (!(flat.ok && check.passes && run_error(check.uv) <= run_error(uv)) && !fallback.empty()) {
+    Developability_result second;
+    second.uv = std::move(fallback);
+    measure_flattening(view, g, options.test, second);
+    if (second.passes) check = std::move(second);
+  }
+  return check;
+}
 }  // namespace internal
 
 /// Equalises the two sides of every seam across `pieces` (a passing flattening each, from
@@ -135,42 +185,11 @@ inline Final_flattening_result equalize_seam_lengths(const Surface_mesh& mesh, S
   internal::parallel_for_index(pieces.size(), options.threads, [&](std::size_t k) {
     Flattened_patch& p = pieces[k];
     const Patch_view view(mesh, seams, seam_vertices, p.faces);
-    const Patch_geometry g(view);
     // Every side of every seam segment at its 3D length.
     const std::vector<Run_target> runs = boundary_run_targets(view);
     auto run_error = [&runs](const std::vector<Eigen::Vector2d>& uv) { return worst_run_error(runs, uv); };
-    Arap_options arap;
-    arap.iterations = options.interior_iterations;
-    arap.tolerance = 1e-9;
-    // Pulling the runs all the way to run_tolerance can take a face just past h where an
-    // iterate on the way had every run within half the allowed mismatch and every face within
-    // h: the one of those with the smallest run error is kept as the fallback (bear: 11 pieces
-    // were split for want of it, none are with it; 69 pieces then, 56 now).
-    std::vector<Eigen::Vector2d> fallback;
-    double fallback_error = std::min(run_error(p.uv), options.max_mismatch / 2);
-    const Flattening_monitor runs_reached = [&](const std::vector<Eigen::Vector2d>& uv, std::size_t iteration) {
-      const double error = run_error(uv);
-      if (iteration > 0 && error < fallback_error) {
-        const Layout_area_change change = layout_area_change(view, g, options.test, uv);
-        if (!change.flipped && change.worst <= options.test.threshold) {
-          fallback = uv;
-          fallback_error = error;
-        }
-      }
-      return iteration > 0 && options.run_tolerance > 0 && error <= options.run_tolerance;
-    };
-    Flattening flat = flatten_arap(view, g, p.uv, arap, runs_reached, {}, options.length_weight, runs);
-    Developability_result check;
-    if (flat.ok) {
-      check.uv = std::move(flat.uv);
-      measure_flattening(view, g, options.test, check);
-    }
-    if (!(flat.ok && check.passes && run_error(check.uv) <= run_error(p.uv)) && !fallback.empty()) {
-      Developability_result second;
-      second.uv = std::move(fallback);
-      measure_flattening(view, g, options.test, second);
-      if (second.passes) check = std::move(second);
-    }
+    bool flattened = false;
+    Developability_result check = internal::equalised_layout(view, p.uv, options, flattened);
     if (check.passes && !check.uv.empty() && run_error(check.uv) <= run_error(p.uv)) {
       p.uv = std::move(check.uv);
       p.delta = check.delta;
@@ -180,10 +199,10 @@ inline Final_flattening_result equalize_seam_lengths(const Surface_mesh& mesh, S
     // The layout it has may already be close enough; otherwise the failed attempt is kept
     // for split_patch().
     if (run_error(p.uv) <= options.max_mismatch / 2 || !failed) return;
-    if (!flat.ok) {  // no field from the attempt: use the piece's own
+    if (!flattened) {  // no field from the attempt: use the piece's own
       check = Developability_result();
       check.uv = p.uv;
-      measure_flattening(view, g, options.test, check);
+      measure_flattening(view, Patch_geometry(view), options.test, check);
     }
     (*failed)[k] = std::move(check);
   });

@@ -66,6 +66,10 @@ struct Seam_curve_options {
   /// 1.30, but gives back more parts in more rounds: the whole pipeline 1.38 times the edge
   /// seams' time instead of 1.27, over issue 17's 1.3.
   std::size_t part_edges = 0;
+  /// smooth_piece_seams(): Arap_options::reweight_rounds for the pieces' new layouts. The
+  /// refinement's small corner faces are where those layouts fail; re-weighting them keeps
+  /// most curves (bear: 58 of 184 given back without, 7 with 4 rounds).
+  std::size_t arap_reweight_rounds = 4;
 };
 
 struct Seam_curve_result {

@@ -342,7 +342,11 @@ PLUSHSEG_DECL Seam_curve_result smooth_piece_seams(Prepared_mesh& prepared, Stru
   // fails, and its neighbours where they took or gave faces, back to the old outline, until
   // all pass. A piece on its old outline keeps its old layout, which passed.
   const Developability_options test = internal::stage_test(patch_options);
-  Developable_patch_options stiff_options = patch_options;  // 16 times: hardly more
+  Developable_patch_options curve_options = patch_options;
+  curve_options.arap.reweight_rounds = options.arap_reweight_rounds;
+  Developable_patch_options stiff_options = curve_options;  // 16 times: hardly more
+  Final_flattening_options equalising;
+  equalising.test = test;
   stiff_options.arap_run_length_weight *= 4;
   std::vector<char> retest(pieces.size(), 1), restored(pieces.size(), 0);
   for (;;) {
@@ -356,7 +360,7 @@ PLUSHSEG_DECL Seam_curve_result smooth_piece_seams(Prepared_mesh& prepared, Stru
     for (std::size_t p = 0; p < pieces.size(); ++p)
       if (retest[p]) todo.push_back(p);
     std::vector<char> failed(pieces.size(), 0);
-    internal::with_tester(patch_options, [&](const auto& tester) {
+    internal::with_tester(curve_options, [&](const auto& tester) {
       internal::parallel_for_index(todo.size(), threads, [&](std::size_t i) {
         const std::size_t p = todo[i];
         const Patch_view view(mesh, m.seams, m.seam_vertices, faces[p]);
@@ -381,6 +385,20 @@ PLUSHSEG_DECL Seam_curve_result smooth_piece_seams(Prepared_mesh& prepared, Stru
         if (!r.passes && stiffer) r = internal::with_tester(stiff_options, from_start);
         if (!r.passes && changed[p] && warm) r = tester(view, test);
         if (!r.passes && stiffer) r = internal::with_tester(stiff_options, from_scratch);
+        // The re-weighting finds δ ≤ h on the new outline at the cost of the seam sides'
+        // lengths: a layout whose sides finalize_flattening() could not pull to length would
+        // be split there (bear: 12 pieces more), so that equalising is tried here, and a piece
+        // it fails goes back like one that failed the test.
+        if (r.passes && changed[p] && worst_run_error(boundary_run_targets(view), r.uv) > equalising.max_mismatch / 2) {
+          bool flattened = false;
+          Developability_result equalised = internal::equalised_layout(view, r.uv, equalising, flattened);
+          r.passes = equalised.passes &&
+                     worst_run_error(boundary_run_targets(view), equalised.uv) <= equalising.max_mismatch / 2;
+          if (r.passes) {
+            equalised.tester = r.tester;
+            r = std::move(equalised);
+          }
+        }
         if (!r.passes && !changed[p] && !start.empty()) {  // its old layout, exactly
           r.passes = true;
           r.uv = start;
@@ -439,7 +457,10 @@ PLUSHSEG_DECL Final_flattening_result finalize_flattening(Prepared_mesh& prepare
   const internal::Seam_maps m(mesh);
   options.test = internal::stage_test(patch_options);
   options.local = patch_options.local;
-  const Final_flattening_result result = internal::with_tester(patch_options, [&](const auto& tester) {
+  // On the seam curves' refined mesh the small faces are where a union fails (as there).
+  Developable_patch_options final_options = patch_options;
+  final_options.arap.reweight_rounds = std::max(final_options.arap.reweight_rounds, options.arap_reweight_rounds);
+  const Final_flattening_result result = internal::with_tester(final_options, [&](const auto& tester) {
     Final_flattening_result r = finalize_pieces(mesh, m.seams, m.seam_vertices, m.weight, pieces, tester, options);
     absorb_small_final_pieces(mesh, m.seams, m.seam_vertices, m.hard, m.weight, pieces, tester, options, r);
     return r;
