@@ -822,8 +822,8 @@ TEST(SeamCurves, OnTriceratopsThePiecesStayValidAndTheSameForAnyThreadCount) {
   const Seam_curve_result r1 = smooth_piece_seams(one.prepared, one.structural, one.pieces, options, {}, 1);
   const Seam_curve_result r2 = smooth_piece_seams(two.prepared, two.structural, two.pieces, options, {}, 2);
   Surface_mesh& mesh = one.prepared.mesh;
-  // Some seams came off the edges and most stayed off: with the re-weighted layouts 12 of
-  // 162 curves go back, 36 without.
+  // Some seams came off the edges and most stayed off (the tool at --size 30cm gives back 15
+  // of 162 with the re-weighted layouts, 36 without).
   EXPECT_GT(r1.smoothed_curves, 0u);
   EXPECT_LT(5 * r1.undone_curves, r1.smoothed_curves);
   EXPECT_LT(r1.restored_pieces, one.pieces.size());

@@ -118,7 +118,6 @@ inline double worst_seam_mismatch(const Surface_mesh& mesh, Seam_edge_map seams,
   return worst;
 }
 
-
 // One piece's layout `uv` with every side of every seam segment pulled to its 3D length (the
 // work equalize_seam_lengths() does on each piece): the attempt, measured by the test, and
 // whether ARAP gave a layout at all. Pulling the runs all the way to run_tolerance can take a

@@ -301,7 +301,7 @@ struct Arap_options {
   /// whose |area change| is within `reweight_share` of the worst by `reweight_factor` and
   /// iterates on from the layout reached (iteratively reweighted least squares towards the
   /// largest change, which the test measures). 0: plain ARAP. Bear's smoothed seam curves:
-  /// 7 of 184 given back with 4 rounds instead of 58 without.
+  /// 23 of 178 given back with 4 rounds instead of 58 without.
   std::size_t reweight_rounds = 0;
   double reweight_factor = 4;
   double reweight_share = 0.5;

@@ -68,7 +68,7 @@ struct Seam_curve_options {
   std::size_t part_edges = 0;
   /// smooth_piece_seams(): Arap_options::reweight_rounds for the pieces' new layouts. The
   /// refinement's small corner faces are where those layouts fail; re-weighting them keeps
-  /// most curves (bear: 58 of 184 given back without, 7 with 4 rounds).
+  /// most curves (bear: 58 of 178 given back without, 23 with 4 rounds).
   std::size_t arap_reweight_rounds = 4;
 };
 

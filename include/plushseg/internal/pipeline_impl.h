@@ -345,9 +345,9 @@ PLUSHSEG_DECL Seam_curve_result smooth_piece_seams(Prepared_mesh& prepared, Stru
   Developable_patch_options curve_options = patch_options;
   curve_options.arap.reweight_rounds = options.arap_reweight_rounds;
   Developable_patch_options stiff_options = curve_options;  // 16 times: hardly more
-  Final_flattening_options equalising;
-  equalising.test = test;
   stiff_options.arap_run_length_weight *= 4;
+  Final_flattening_options equalising;  // as finalize_flattening() will pull the seam sides
+  equalising.test = test;
   std::vector<char> retest(pieces.size(), 1), restored(pieces.size(), 0);
   for (;;) {
     std::vector<std::vector<Face_index>> faces(pieces.size());
@@ -389,11 +389,11 @@ PLUSHSEG_DECL Seam_curve_result smooth_piece_seams(Prepared_mesh& prepared, Stru
         // lengths: a layout whose sides finalize_flattening() could not pull to length would
         // be split there (bear: 12 pieces more), so that equalising is tried here, and a piece
         // it fails goes back like one that failed the test.
-        if (r.passes && changed[p] && worst_run_error(boundary_run_targets(view), r.uv) > equalising.max_mismatch / 2) {
+        const double side_limit = equalising.max_mismatch / 2;
+        if (r.passes && changed[p] && worst_run_error(boundary_run_targets(view), r.uv) > side_limit) {
           bool flattened = false;
           Developability_result equalised = internal::equalised_layout(view, r.uv, equalising, flattened);
-          r.passes = equalised.passes &&
-                     worst_run_error(boundary_run_targets(view), equalised.uv) <= equalising.max_mismatch / 2;
+          r.passes = equalised.passes && worst_run_error(boundary_run_targets(view), equalised.uv) <= side_limit;
           if (r.passes) {
             equalised.tester = r.tester;
             r = std::move(equalised);
@@ -457,7 +457,8 @@ PLUSHSEG_DECL Final_flattening_result finalize_flattening(Prepared_mesh& prepare
   const internal::Seam_maps m(mesh);
   options.test = internal::stage_test(patch_options);
   options.local = patch_options.local;
-  // On the seam curves' refined mesh the small faces are where a union fails (as there).
+  // The tester too re-weights (Final_flattening_options::arap_reweight_rounds): on the seam
+  // curves' refined mesh the scraps' unions and fresh layouts fail on the small corner faces.
   Developable_patch_options final_options = patch_options;
   final_options.arap.reweight_rounds = std::max(final_options.arap.reweight_rounds, options.arap_reweight_rounds);
   const Final_flattening_result result = internal::with_tester(final_options, [&](const auto& tester) {
