@@ -436,26 +436,37 @@ TEST(FinalFlattening, StopsOnceEveryRunIsWithinItsTolerance) {
 // laid out by ARAP has its rim over 1 % short; with h at the best δ of the iterates within
 // half the mismatch, the last iterate leaves h, and the cap is equalised all the same (it was
 // left as it was before, rim short, for the final flattening to split).
-TEST(FinalFlattening, KeepsAPassingIterateWhereTheLastOneLeavesH) {
+namespace {
+// A spherical cap of 35° cut from an icosphere by a seam, as one piece.
+struct Spherical_cap {
   Surface_mesh mesh = test::icosphere(1.0, 3);
-  auto seams = mesh.add_property_map<Edge_index, bool>("e:seam", false).first;
-  auto seam_vertices = mesh.add_property_map<Vertex_index, bool>("v:seam", false).first;
-  auto in_cap = [&](Face_index f) {
-    double z = 0;
-    for (Vertex_index v : mesh.vertices_around_face(mesh.halfedge(f))) z += mesh.point(v).z() / 3;
-    return z > std::cos(35 * M_PI / 180);
-  };
-  std::vector<Face_index> cap;
-  for (Face_index f : mesh.faces())
-    if (in_cap(f)) cap.push_back(f);
-  for (Edge_index e : mesh.edges())
-    if (in_cap(mesh.face(mesh.halfedge(e, 0))) != in_cap(mesh.face(mesh.halfedge(e, 1))))
-      set_seam(mesh, seams, seam_vertices, e, true);
+  Seam_edge_map seams = mesh.add_property_map<Edge_index, bool>("e:seam", false).first;
+  Seam_vertex_map seam_vertices = mesh.add_property_map<Vertex_index, bool>("v:seam", false).first;
+  std::vector<Face_index> faces;
+  Spherical_cap() {
+    auto in_cap = [&](Face_index f) {
+      double z = 0;
+      for (Vertex_index v : mesh.vertices_around_face(mesh.halfedge(f))) z += mesh.point(v).z() / 3;
+      return z > std::cos(35 * M_PI / 180);
+    };
+    for (Face_index f : mesh.faces())
+      if (in_cap(f)) faces.push_back(f);
+    for (Edge_index e : mesh.edges())
+      if (in_cap(mesh.face(mesh.halfedge(e, 0))) != in_cap(mesh.face(mesh.halfedge(e, 1))))
+        set_seam(mesh, seams, seam_vertices, e, true);
+  }
+};
+}  // namespace
+
+TEST(FinalFlattening, KeepsAPassingIterateWhereTheLastOneLeavesH) {
+  Spherical_cap c;
+  auto& [mesh, seams, seam_vertices, cap] = c;
   const Patch_view view(mesh, seams, seam_vertices, cap);
   ASSERT_TRUE(view.is_disc());
   const Developability_options loose{1.0};
   const Patch_geometry g(view);
   Final_flattening_options options;
+  options.blend_steps = 0;  // the iterates' fallback alone
   // Soft springs: the rim settles 0.2 % short, never reaching run_tolerance, and δ, after
   // falling, creeps up again over the last iterations.
   options.length_weight = 1;
@@ -491,6 +502,60 @@ TEST(FinalFlattening, KeepsAPassingIterateWhereTheLastOneLeavesH) {
   EXPECT_LE(pieces[0].delta, options.test.threshold);
   EXPECT_LE(worst_run_error(runs, pieces[0].uv), options.max_mismatch / 2);
   EXPECT_GT(worst_run_error(runs, pieces[0].uv), options.run_tolerance);
+}
+
+// Where the stiff springs pull the runs in at once, so that no iterate passes on the way, and
+// the pulled layout leaves h, the blend of the given and the pulled layouts nearest to the
+// given one with its runs within 0.4 × max_mismatch is kept if it passes. The 35° cap's free
+// ARAP layout has its rim over 1 % short; h is set just above that blend's δ and below the
+// pulled layout's.
+TEST(FinalFlattening, KeepsABlendOfTheGivenAndThePulledLayoutsThatPasses) {
+  Spherical_cap c;
+  const Patch_view view(c.mesh, c.seams, c.seam_vertices, c.faces);
+  ASSERT_TRUE(view.is_disc());
+  const Patch_geometry g(view);
+  const Developability_options loose{1.0};
+  Final_flattening_options options;
+  options.arap_reweight_rounds = 0;
+  Arap_options arap;
+  arap.iterations = options.interior_iterations;
+  arap.tolerance = 1e-9;
+  Developability_result plain;
+  plain.uv = flatten_arap(view, g, flatten_lscm(view, g).uv, arap).uv;
+  measure_flattening(view, g, loose, plain);
+  const std::vector<Run_target> runs = boundary_run_targets(view);
+  ASSERT_GT(worst_run_error(runs, plain.uv), 0.01);
+  // What the springs make of it, and the first blend within the runs' limit.
+  options.test = loose;
+  bool flattened = false;
+  const Developability_result pulled = internal::equalised_layout(view, plain.uv, options, flattened);
+  ASSERT_TRUE(flattened && pulled.passes);
+  ASSERT_LT(worst_run_error(runs, pulled.uv), 0.4 * options.max_mismatch);
+  double blend_delta = -1;
+  std::vector<Eigen::Vector2d> blend(plain.uv.size());
+  for (std::size_t k = 1; k <= options.blend_steps && blend_delta < 0; ++k) {
+    const double t = static_cast<double>(k) / static_cast<double>(options.blend_steps + 1);
+    for (std::size_t w = 0; w < blend.size(); ++w) blend[w] = (1 - t) * plain.uv[w] + t * pulled.uv[w];
+    if (worst_run_error(runs, blend) <= 0.4 * options.max_mismatch) blend_delta = layout_area_change(view, g, loose, blend).worst;
+  }
+  ASSERT_GT(blend_delta, 0);
+  ASSERT_LT(blend_delta, pulled.delta);
+  options.test.threshold = (blend_delta + pulled.delta) / 2;
+  for (const std::size_t steps : {std::size_t{0}, options.blend_steps}) {
+    SCOPED_TRACE(steps);
+    Final_flattening_options tried = options;
+    tried.blend_steps = steps;
+    std::vector<Flattened_patch> pieces{make_flattened_patch(view, c.faces, Developability_result(plain))};
+    const Final_flattening_result r = equalize_seam_lengths(c.mesh, c.seams, c.seam_vertices, pieces, tried);
+    if (steps == 0) {  // no iterate on the way passes, and the pulled layout does not
+      EXPECT_EQ(r.equalised_pieces, 0u);
+      continue;
+    }
+    EXPECT_EQ(r.equalised_pieces, 1u);
+    EXPECT_LE(pieces[0].delta, tried.test.threshold);
+    EXPECT_LE(worst_run_error(runs, pieces[0].uv), 0.4 * tried.max_mismatch);
+    EXPECT_NEAR(pieces[0].delta, blend_delta, 1e-12);
+  }
 }
 
 // A piece whose layout cannot be brought to its seams' lengths is laid out afresh by the tester

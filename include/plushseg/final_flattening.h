@@ -46,6 +46,13 @@ struct Final_flattening_options {
   std::size_t arap_reweight_rounds = 4;
   /// finalize_pieces(): the two sides of every seam must agree to this (relative).
   double max_mismatch = 0.005;
+  /// Where the fully pulled layout fails the test, the blends (1 − t)·given + t·pulled for
+  /// t = k / (blend_steps + 1), k = 1 … blend_steps, are tried: the first whose runs are within
+  /// 0.4 × max_mismatch, if it passes. 0: none. Most pieces that failed on their new seam
+  /// curves (smooth_piece_seams() equalises too) had passed h and failed only here, the
+  /// springs pulling their sides to 0.1 % and a face past h: bear gives back 11 curves
+  /// instead of 23; and the final absorption takes in more scraps (armadillo: 165 pieces → 157).
+  std::size_t blend_steps = 16;
   /// finalize_pieces(): how many times pieces that cannot follow are split.
   std::size_t max_split_rounds = 12;
   /// finalize_pieces(): how the split parts are tested and split further.
@@ -123,7 +130,9 @@ inline double worst_seam_mismatch(const Surface_mesh& mesh, Seam_edge_map seams,
 // whether ARAP gave a layout at all. Pulling the runs all the way to run_tolerance can take a
 // face just past h where an iterate on the way had every run within half the allowed mismatch
 // and every face within h: the one of those with the smallest run error is returned instead
-// when the end fails (bear: 11 pieces were split for want of it, none are with it).
+// when the end fails (bear: 11 pieces were split for want of it, none are with it). Stiff
+// springs may leave no such iterate; then a blend of the given and the pulled layouts is tried
+// (Final_flattening_options::blend_steps).
 inline Developability_result equalised_layout(const Patch_view& view, const std::vector<Eigen::Vector2d>& uv,
                                               const Final_flattening_options& options, bool& flattened) {
   const Patch_geometry g(view);
@@ -154,11 +163,30 @@ inline Developability_result equalised_layout(const Patch_view& view, const std:
     check.uv = std::move(flat.uv);
     measure_flattening(view, g, options.test, check);
   }
-  if (!(flat.ok && check.passes && run_error(check.uv) <= run_error(uv)) && !fallback.empty()) {
+  const bool done = flat.ok && check.passes && run_error(check.uv) <= run_error(uv);
+  if (!done && !fallback.empty()) {
     Developability_result second;
     second.uv = std::move(fallback);
     measure_flattening(view, g, options.test, second);
     if (second.passes) check = std::move(second);
+  }
+  if (!done && !check.passes && flat.ok && options.blend_steps > 0) {
+    // The springs pull the runs far past the allowed mismatch and a face past h, where the
+    // way there had both within their limits: the blend of the two layouts nearest to the
+    // layout given whose runs are within 0.4 × max_mismatch (so that two sides so far off
+    // still agree, with room), if it passes.
+    const std::vector<Eigen::Vector2d>& pulled = check.uv;
+    std::vector<Eigen::Vector2d> blend(uv.size());
+    for (std::size_t step = 1; step <= options.blend_steps; ++step) {
+      const double t = static_cast<double>(step) / static_cast<double>(options.blend_steps + 1);
+      for (std::size_t w = 0; w < uv.size(); ++w) blend[w] = (1 - t) * uv[w] + t * pulled[w];
+      if (run_error(blend) > 0.4 * options.max_mismatch) continue;  // both sides so: they agree
+      Developability_result third;
+      third.uv = blend;
+      measure_flattening(view, g, options.test, third);
+      if (third.passes) return third;
+      break;  // further on, the faces only move further from the given layout
+    }
   }
   return check;
 }
