@@ -68,7 +68,8 @@ struct Seam_curve_options {
   std::size_t part_edges = 0;
   /// smooth_piece_seams(): Arap_options::reweight_rounds for the pieces' new layouts. The
   /// refinement's small corner faces are where those layouts fail; re-weighting them keeps
-  /// most curves (bear: 58 of 178 given back without, 23 with 4 rounds).
+  /// most curves (bear: 58 of 178 given back without, 23 with 4 rounds; 11 with the blends
+  /// of equalising too, Final_flattening_options::blend_steps).
   std::size_t arap_reweight_rounds = 4;
 };
 

@@ -390,10 +390,11 @@ PLUSHSEG_DECL Seam_curve_result smooth_piece_seams(Prepared_mesh& prepared, Stru
         // be split there (bear: 12 pieces more), so that equalising is tried here, and a piece
         // it fails goes back like one that failed the test.
         const double side_limit = equalising.max_mismatch / 2;
-        if (r.passes && changed[p] && worst_run_error(boundary_run_targets(view), r.uv) > side_limit) {
+        const std::vector<Run_target> runs = r.passes && changed[p] ? boundary_run_targets(view) : std::vector<Run_target>{};
+        if (!runs.empty() && worst_run_error(runs, r.uv) > side_limit) {
           bool flattened = false;
           Developability_result equalised = internal::equalised_layout(view, r.uv, equalising, flattened);
-          r.passes = equalised.passes && worst_run_error(boundary_run_targets(view), equalised.uv) <= side_limit;
+          r.passes = equalised.passes && worst_run_error(runs, equalised.uv) <= side_limit;
           if (r.passes) {
             equalised.tester = r.tester;
             r = std::move(equalised);
