@@ -708,16 +708,31 @@ TEST(PieceSplitting, TheElephantsPiecesGetCompactAndStayValid) {
   EXPECT_EQ(after.self_overlapping_pieces, 0u);
   EXPECT_LE(after.worst_delta, options.local.test.threshold);
   expect_partition_into_discs(mesh, pieces);
-  // Finished twice: with a single round of final scrap absorption, all of whose merges are
-  // undone because one of them cannot follow its seams, and with the default rounds, which
-  // leave that scrap alone and keep the other merges.
+  // Finished three times: with a single round of final scrap absorption, all of whose merges
+  // are undone because one of them cannot follow its seams; with the default rounds, which
+  // leave that scrap alone and keep the other merges; and with blended layouts too.
   Prepared_mesh prepared_once = prepared;
   Structural_seams structural_once = structural;
   std::vector<Flattened_patch> pieces_once = pieces;
-  // Without blended layouts (Final_flattening_options::blend_steps): with them, here, every
-  // round has a piece that cannot follow its seams and no round keeps its merges, although
-  // over the data meshes they keep more scraps' merges than they lose (armadillo: 165 pieces
-  // → 157).
+  Prepared_mesh prepared_blended = prepared;
+  Structural_seams structural_blended = structural;
+  std::vector<Flattened_patch> pieces_blended = pieces;
+  // The first two without blended layouts (Final_flattening_options::blend_steps): with them,
+  // here, the pieces that cannot follow their seams are pieces no merge made, and the seams
+  // that disagree lie between them and merged scraps, which the next round leaves alone
+  // (before it did, two rounds gave up with all 70 pieces; now 66 remain).
+  const Final_flattening_result blended =
+      finalize_flattening(prepared_blended, structural_blended, pieces_blended, options, Final_flattening_options{});
+  EXPECT_GT(blended.absorbed_small + blended.dissolved_small + blended.darted_small, 0u);
+  EXPECT_GT(blended.absorption_rounds, 1u);
+  EXPECT_GT(blended.scraps_left_alone, 0u);
+  const Pattern_check finished_blended = check_patterns(prepared_blended.mesh,
+      prepared_blended.mesh.property_map<Edge_index, bool>("e:seam").first,
+      prepared_blended.mesh.property_map<Vertex_index, bool>("v:seam").first, pieces_blended);
+  EXPECT_LT(finished_blended.worst_seam_mismatch, 0.005);
+  EXPECT_LE(finished_blended.worst_delta, options.local.test.threshold);
+  EXPECT_EQ(finished_blended.flipped_faces + finished_blended.self_overlapping_pieces, 0u);
+  expect_partition_into_discs(prepared_blended.mesh, pieces_blended);
   Final_flattening_options several;
   several.blend_steps = 0;
   Final_flattening_options once = several;
@@ -727,6 +742,7 @@ TEST(PieceSplitting, TheElephantsPiecesGetCompactAndStayValid) {
   EXPECT_EQ(one_round.absorbed_small + one_round.dissolved_small + one_round.darted_small, 0u);
   EXPECT_GT(rounds.absorbed_small + rounds.dissolved_small + rounds.darted_small, 0u);
   EXPECT_LT(pieces.size(), pieces_once.size());
+  EXPECT_LT(pieces_blended.size(), pieces_once.size());
   EXPECT_EQ(one_round.absorption_rounds, 1u);
   EXPECT_GT(rounds.absorption_rounds, 1u);
   EXPECT_GT(rounds.scraps_left_alone, 0u);

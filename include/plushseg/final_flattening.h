@@ -424,15 +424,34 @@ std::size_t absorb_small_final_pieces(const Surface_mesh& mesh, Seam_edge_map se
     }
     // The pieces that could not follow their seams (equalising is piece by piece, each side
     // of a seam to its 3D length): the scraps of `before` in them stay as they were next time.
+    // Where none of those pieces is one absorption made, the seams that now disagree lie
+    // between an absorbed scrap and a neighbour that cannot follow, their sides off their 3D
+    // lengths alike until the scrap's were pulled to them: the scraps absorbed on either side
+    // of those seams stay as they were instead.
     const std::size_t left_before = left_alone.size();
-    for (const Flattened_patch& piece : pieces) {
-      const Patch_view view(mesh, seams, seam_vertices, piece.faces);
-      if (worst_run_error(boundary_run_targets(view), piece.uv) <= options.max_mismatch / 2) continue;
+    auto made_by_absorption = [&](const Flattened_patch& piece) {
+      const int b = piece_before[piece.faces.front()];
+      return piece.faces.size() != before[b].faces.size() ||
+             std::any_of(piece.faces.begin(), piece.faces.end(), [&](Face_index f) { return piece_before[f] != b; });
+    };
+    auto leave_scraps_of = [&](const Flattened_patch& piece) {
       for (Face_index f : piece.faces) {
         const int b = piece_before[f];
         if (is_scrap(before[b]) && std::find(left_alone.begin(), left_alone.end(), b) == left_alone.end()) left_alone.push_back(b);
       }
+    };
+    bool absorbed_piece_left = false;
+    for (const Flattened_patch& piece : pieces) {
+      const Patch_view view(mesh, seams, seam_vertices, piece.faces);
+      if (worst_run_error(boundary_run_targets(view), piece.uv) <= options.max_mismatch / 2) continue;
+      leave_scraps_of(piece);
+      absorbed_piece_left = absorbed_piece_left || made_by_absorption(piece);
     }
+    if (!absorbed_piece_left)
+      for (const internal::Segment_mismatch& s : internal::segment_mismatches(mesh, seams, seam_vertices, pieces))
+        if (s.mismatch > options.max_mismatch)
+          for (int k : {s.piece_a, s.piece_b})
+            if (k >= 0 && made_by_absorption(pieces[k])) leave_scraps_of(pieces[k]);
     if (left_alone.size() == left_before) break;  // nothing to leave out: give up
   }
   restore();
