@@ -24,6 +24,7 @@
 #include <cmath>
 #include <deque>
 #include <limits>
+#include <numeric>
 #include <vector>
 
 namespace plushseg {
@@ -209,7 +210,13 @@ inline Final_flattening_result equalize_seam_lengths(const Surface_mesh& mesh, S
   // Each piece on its own: the pieces only read the seams, and each writes its own slot.
   enum class Outcome : char { equalised, kept };
   std::vector<Outcome> outcome(pieces.size(), Outcome::kept);
-  internal::parallel_for_index(pieces.size(), options.threads, [&](std::size_t k) {
+  // The largest pieces first, so that no thread starts one when the others are done.
+  std::vector<std::size_t> order(pieces.size());
+  std::iota(order.begin(), order.end(), std::size_t(0));
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return pieces[a].faces.size() > pieces[b].faces.size(); });
+  internal::parallel_for_index(pieces.size(), options.threads, [&](std::size_t i) {
+    const std::size_t k = order[i];
     Flattened_patch& p = pieces[k];
     const Patch_view view(mesh, seams, seam_vertices, p.faces);
     // Every side of every seam segment at its 3D length.

@@ -359,6 +359,9 @@ PLUSHSEG_DECL Seam_curve_result smooth_piece_seams(Prepared_mesh& prepared, Stru
     std::vector<std::size_t> todo;
     for (std::size_t p = 0; p < pieces.size(); ++p)
       if (retest[p]) todo.push_back(p);
+    // The largest pieces first, so that no thread starts one when the others are done (each
+    // piece writes only its own slot: the order changes nothing else).
+    std::stable_sort(todo.begin(), todo.end(), [&](std::size_t a, std::size_t b) { return faces[a].size() > faces[b].size(); });
     std::vector<char> failed(pieces.size(), 0);
     internal::with_tester(curve_options, [&](const auto& tester) {
       internal::parallel_for_index(todo.size(), threads, [&](std::size_t i) {
