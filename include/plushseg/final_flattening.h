@@ -436,11 +436,13 @@ std::size_t absorb_small_final_pieces(const Surface_mesh& mesh, Seam_edge_map se
     // lengths alike until the scrap's were pulled to them: the scraps absorbed on either side
     // of those seams stay as they were instead.
     const std::size_t left_before = left_alone.size();
-    auto made_by_absorption = [&](const Flattened_patch& piece) {
-      const int b = piece_before[piece.faces.front()];
-      return piece.faces.size() != before[b].faces.size() ||
-             std::any_of(piece.faces.begin(), piece.faces.end(), [&](Face_index f) { return piece_before[f] != b; });
-    };
+    std::vector<char> made_by_absorption(pieces.size(), 0);
+    for (std::size_t k = 0; k < pieces.size(); ++k) {
+      const std::vector<Face_index>& faces = pieces[k].faces;
+      const int b = piece_before[faces.front()];
+      made_by_absorption[k] = faces.size() != before[b].faces.size() ||
+                              std::any_of(faces.begin(), faces.end(), [&](Face_index f) { return piece_before[f] != b; });
+    }
     auto leave_scraps_of = [&](const Flattened_patch& piece) {
       for (Face_index f : piece.faces) {
         const int b = piece_before[f];
@@ -448,17 +450,17 @@ std::size_t absorb_small_final_pieces(const Surface_mesh& mesh, Seam_edge_map se
       }
     };
     bool absorbed_piece_left = false;
-    for (const Flattened_patch& piece : pieces) {
-      const Patch_view view(mesh, seams, seam_vertices, piece.faces);
-      if (worst_run_error(boundary_run_targets(view), piece.uv) <= options.max_mismatch / 2) continue;
-      leave_scraps_of(piece);
-      absorbed_piece_left = absorbed_piece_left || made_by_absorption(piece);
+    for (std::size_t k = 0; k < pieces.size(); ++k) {
+      const Patch_view view(mesh, seams, seam_vertices, pieces[k].faces);
+      if (worst_run_error(boundary_run_targets(view), pieces[k].uv) <= options.max_mismatch / 2) continue;
+      leave_scraps_of(pieces[k]);
+      absorbed_piece_left = absorbed_piece_left || made_by_absorption[k];
     }
     if (!absorbed_piece_left)
       for (const internal::Segment_mismatch& s : internal::segment_mismatches(mesh, seams, seam_vertices, pieces))
         if (s.mismatch > options.max_mismatch)
           for (int k : {s.piece_a, s.piece_b})
-            if (k >= 0 && made_by_absorption(pieces[k])) leave_scraps_of(pieces[k]);
+            if (k >= 0 && made_by_absorption[k]) leave_scraps_of(pieces[k]);
     if (left_alone.size() == left_before) break;  // nothing to leave out: give up
   }
   restore();
