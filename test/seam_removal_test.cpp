@@ -504,6 +504,48 @@ TEST(FinalFlattening, KeepsAPassingIterateWhereTheLastOneLeavesH) {
   EXPECT_GT(worst_run_error(runs, pieces[0].uv), options.run_tolerance);
 }
 
+// With accept_run_error (smooth_piece_seams() asks only whether the sides can follow), the
+// iterations end at the first iterate within h whose runs are within it. Soft springs bring
+// the 35° cap's rim, over 1 % short after plain ARAP, in slowly: without it the iterations go
+// on towards run_tolerance and end nearer; with it they stop inside half the mismatch, sooner.
+TEST(FinalFlattening, StopsAtTheFirstPassingIterateWithinTheAcceptedRunError) {
+  Spherical_cap c;
+  const Patch_view view(c.mesh, c.seams, c.seam_vertices, c.faces);
+  ASSERT_TRUE(view.is_disc());
+  const Patch_geometry g(view);
+  Final_flattening_options options;
+  options.test.threshold = 1.0;  // the runs are what this is about
+  options.length_weight = 1;
+  options.arap_reweight_rounds = 0;
+  Arap_options arap;
+  arap.iterations = options.interior_iterations;
+  arap.tolerance = 1e-9;
+  const std::vector<Eigen::Vector2d> plain = flatten_arap(view, g, flatten_lscm(view, g).uv, arap).uv;
+  const std::vector<Run_target> runs = boundary_run_targets(view);
+  ASSERT_GT(worst_run_error(runs, plain), 0.01);
+  bool flattened = false;
+  const Developability_result full = internal::equalised_layout(view, plain, options, flattened);
+  ASSERT_TRUE(flattened);
+  options.accept_run_error = options.max_mismatch / 2;  // as smooth_piece_seams() asks
+  std::size_t iterations = 0;
+  const Developability_result accepted = internal::equalised_layout(view, plain, options, flattened);
+  ASSERT_TRUE(flattened);
+  EXPECT_TRUE(full.passes);
+  EXPECT_TRUE(accepted.passes);
+  EXPECT_EQ(accepted.flipped_faces, 0u);
+  const double full_error = worst_run_error(runs, full.uv), accepted_error = worst_run_error(runs, accepted.uv);
+  EXPECT_LE(accepted_error, options.accept_run_error);
+  EXPECT_GT(accepted_error, full_error);
+  // The iterate it stopped at is the first of the soft springs' iterates within the limit.
+  const Flattening_monitor first_within = [&](const std::vector<Eigen::Vector2d>& uv, std::size_t iteration) {
+    iterations = iteration;
+    return iteration > 0 && worst_run_error(runs, uv) <= options.accept_run_error;
+  };
+  const Flattening first = flatten_arap(view, g, plain, arap, first_within, {}, options.length_weight, runs);
+  EXPECT_LT(iterations, options.interior_iterations);
+  EXPECT_NEAR(worst_run_error(runs, first.uv), accepted_error, 1e-12);
+}
+
 // Where the stiff springs pull the runs in at once, so that no iterate passes on the way, and
 // the pulled layout leaves h, the blend of the given and the pulled layouts nearest to the
 // given one with its runs within 0.4 × max_mismatch is kept if it passes. The 35° cap's free

@@ -38,6 +38,15 @@ struct Final_flattening_options {
   /// convergence changed little but the time (bear: 0.13 s against 0.03 s; worst mismatch
   /// 0.45 % either way). 0: iterate to convergence.
   double run_tolerance = 0.001;
+  /// When positive, the iterations also end at the first iterate within h, with no flipped
+  /// face, whose every run is within this (relative) of its 3D length, and nearer to it than
+  /// the layout given and than half of max_mismatch (the iterates kept as a fallback). For a
+  /// caller that only asks whether the sides can be pulled within a limit, as
+  /// smooth_piece_seams() does with half of max_mismatch: where the runs settle just above
+  /// run_tolerance, the iterations otherwise go on through every re-weighting round (spot:
+  /// 5 × 100 iterations on its 1290-face piece in each of four rounds of giving curves back).
+  /// 0: off.
+  double accept_run_error = 0;
   /// Stiffness of the run springs, relative to the mean cotangent weight.
   double length_weight = 20;
   /// Arap_options::reweight_rounds for equalising, and (finalize_flattening()) at least as many
@@ -153,6 +162,7 @@ inline Developability_result equalised_layout(const Patch_view& view, const std:
       if (!change.flipped && change.worst <= options.test.threshold) {
         fallback = layout;
         fallback_error = error;
+        if (error <= options.accept_run_error) return true;
       }
     }
     return iteration > 0 && options.run_tolerance > 0 && error <= options.run_tolerance;

@@ -348,6 +348,8 @@ PLUSHSEG_DECL Seam_curve_result smooth_piece_seams(Prepared_mesh& prepared, Stru
   stiff_options.arap_run_length_weight *= 4;
   Final_flattening_options equalising;  // as finalize_flattening() will pull the seam sides
   equalising.test = test;
+  const double side_limit = equalising.max_mismatch / 2;
+  equalising.accept_run_error = side_limit;  // can the sides follow? finalize_flattening() pulls them on
   std::vector<char> retest(pieces.size(), 1), restored(pieces.size(), 0);
   for (;;) {
     std::vector<std::vector<Face_index>> faces(pieces.size());
@@ -392,7 +394,6 @@ PLUSHSEG_DECL Seam_curve_result smooth_piece_seams(Prepared_mesh& prepared, Stru
         // lengths: a layout whose sides finalize_flattening() could not pull to length would
         // be split there (bear: 12 pieces more), so that equalising is tried here, and a piece
         // it fails goes back like one that failed the test.
-        const double side_limit = equalising.max_mismatch / 2;
         const std::vector<Run_target> runs = r.passes && changed[p] ? boundary_run_targets(view) : std::vector<Run_target>{};
         if (!runs.empty() && worst_run_error(runs, r.uv) > side_limit) {
           bool flattened = false;
