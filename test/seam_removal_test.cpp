@@ -458,6 +458,17 @@ struct Spherical_cap {
 };
 }  // namespace
 
+namespace {
+// The ARAP settings equalised_layout() iterates with, without its springs: the cap's free
+// layout, and the iterates the tests watch, come from them.
+Arap_options equalising_arap(const Final_flattening_options& options) {
+  Arap_options arap;
+  arap.iterations = options.interior_iterations;
+  arap.tolerance = 1e-9;
+  return arap;
+}
+}  // namespace
+
 TEST(FinalFlattening, KeepsAPassingIterateWhereTheLastOneLeavesH) {
   Spherical_cap c;
   auto& [mesh, seams, seam_vertices, cap] = c;
@@ -473,9 +484,7 @@ TEST(FinalFlattening, KeepsAPassingIterateWhereTheLastOneLeavesH) {
   // Re-weighting rounds after the 100 iterations reach run_tolerance within this h: the
   // fallback is what is tested here.
   options.arap_reweight_rounds = 0;
-  Arap_options arap;
-  arap.iterations = options.interior_iterations;
-  arap.tolerance = 1e-9;
+  const Arap_options arap = equalising_arap(options);
   Developability_result plain;  // ARAP to convergence, the rim free
   plain.uv = flatten_arap(view, g, flatten_lscm(view, g).uv, arap).uv;
   const std::vector<Run_target> runs = boundary_run_targets(view);
@@ -517,9 +526,7 @@ TEST(FinalFlattening, StopsAtTheFirstPassingIterateWithinTheAcceptedRunError) {
   options.test.threshold = 1.0;  // the runs are what this is about
   options.length_weight = 1;
   options.arap_reweight_rounds = 0;
-  Arap_options arap;
-  arap.iterations = options.interior_iterations;
-  arap.tolerance = 1e-9;
+  const Arap_options arap = equalising_arap(options);
   const std::vector<Eigen::Vector2d> plain = flatten_arap(view, g, flatten_lscm(view, g).uv, arap).uv;
   const std::vector<Run_target> runs = boundary_run_targets(view);
   ASSERT_GT(worst_run_error(runs, plain), 0.01);
@@ -527,7 +534,6 @@ TEST(FinalFlattening, StopsAtTheFirstPassingIterateWithinTheAcceptedRunError) {
   const Developability_result full = internal::equalised_layout(view, plain, options, flattened);
   ASSERT_TRUE(flattened);
   options.accept_run_error = options.max_mismatch / 2;  // as smooth_piece_seams() asks
-  std::size_t iterations = 0;
   const Developability_result accepted = internal::equalised_layout(view, plain, options, flattened);
   ASSERT_TRUE(flattened);
   EXPECT_TRUE(full.passes);
@@ -537,6 +543,7 @@ TEST(FinalFlattening, StopsAtTheFirstPassingIterateWithinTheAcceptedRunError) {
   EXPECT_LE(accepted_error, options.accept_run_error);
   EXPECT_GT(accepted_error, full_error);
   // The iterate it stopped at is the first of the soft springs' iterates within the limit.
+  std::size_t iterations = 0;
   const Flattening_monitor first_within = [&](const std::vector<Eigen::Vector2d>& uv, std::size_t iteration) {
     iterations = iteration;
     return iteration > 0 && worst_run_error(runs, uv) <= options.accept_run_error;
@@ -559,9 +566,7 @@ TEST(FinalFlattening, KeepsABlendOfTheGivenAndThePulledLayoutsThatPasses) {
   const Developability_options loose{1.0};
   Final_flattening_options options;
   options.arap_reweight_rounds = 0;
-  Arap_options arap;
-  arap.iterations = options.interior_iterations;
-  arap.tolerance = 1e-9;
+  const Arap_options arap = equalising_arap(options);
   Developability_result plain;
   plain.uv = flatten_arap(view, g, flatten_lscm(view, g).uv, arap).uv;
   measure_flattening(view, g, loose, plain);
