@@ -708,9 +708,10 @@ TEST(PieceSplitting, TheElephantsPiecesGetCompactAndStayValid) {
   EXPECT_EQ(after.self_overlapping_pieces, 0u);
   EXPECT_LE(after.worst_delta, options.local.test.threshold);
   expect_partition_into_discs(mesh, pieces);
-  // Finished three times: with a single round of final scrap absorption, all of whose merges
-  // are undone because one of them cannot follow its seams; with the default rounds, which
-  // leave that scrap alone and keep the other merges; and with blended layouts too.
+  // Finished three times: with a single round of final scrap absorption, whose merges all hold
+  // now that a union is taken only where its seams can follow (before, one that could not made
+  // the round undo all its merges); with the default rounds, which then need no second; and
+  // with blended layouts too.
   Prepared_mesh prepared_once = prepared;
   Structural_seams structural_once = structural;
   std::vector<Flattened_patch> pieces_once = pieces;
@@ -720,7 +721,7 @@ TEST(PieceSplitting, TheElephantsPiecesGetCompactAndStayValid) {
   // The first two without blended layouts (Final_flattening_options::blend_steps): with them,
   // here, the pieces that cannot follow their seams are pieces no merge made, and the seams
   // that disagree lie between them and merged scraps, which the next round leaves alone
-  // (before it did, two rounds gave up with all 70 pieces; now 66 remain).
+  // (before it did, two rounds gave up with all 70 pieces; now 65 remain).
   const Final_flattening_result blended =
       finalize_flattening(prepared_blended, structural_blended, pieces_blended, options, Final_flattening_options{});
   EXPECT_GT(blended.absorbed_small + blended.dissolved_small + blended.darted_small, 0u);
@@ -739,13 +740,17 @@ TEST(PieceSplitting, TheElephantsPiecesGetCompactAndStayValid) {
   once.max_absorption_rounds = 1;
   const Final_flattening_result one_round = finalize_flattening(prepared_once, structural_once, pieces_once, options, once);
   const Final_flattening_result rounds = finalize_flattening(prepared, structural, pieces, options, several);
-  EXPECT_EQ(one_round.absorbed_small + one_round.dissolved_small + one_round.darted_small, 0u);
-  EXPECT_GT(rounds.absorbed_small + rounds.dissolved_small + rounds.darted_small, 0u);
-  EXPECT_LT(pieces.size(), pieces_once.size());
-  EXPECT_LT(pieces_blended.size(), pieces_once.size());
+  EXPECT_GT(one_round.absorbed_small + one_round.dissolved_small + one_round.darted_small, 0u);
+  EXPECT_EQ(rounds.absorbed_small + rounds.dissolved_small + rounds.darted_small,
+            one_round.absorbed_small + one_round.dissolved_small + one_round.darted_small);
+  EXPECT_EQ(pieces.size(), pieces_once.size());
   EXPECT_EQ(one_round.absorption_rounds, 1u);
-  EXPECT_GT(rounds.absorption_rounds, 1u);
-  EXPECT_GT(rounds.scraps_left_alone, 0u);
+  EXPECT_EQ(rounds.absorption_rounds, 1u);
+  EXPECT_EQ(rounds.scraps_left_alone, 0u);
+  const Pattern_check finished_once = check_patterns(prepared_once.mesh,
+      prepared_once.mesh.property_map<Edge_index, bool>("e:seam").first,
+      prepared_once.mesh.property_map<Vertex_index, bool>("v:seam").first, pieces_once);
+  EXPECT_LT(finished_once.worst_seam_mismatch, 0.005);
   const Pattern_check finished = check_patterns(mesh, seams, seam_vertices, pieces);
   EXPECT_LT(finished.worst_seam_mismatch, 0.005);
   EXPECT_LE(finished.worst_delta, options.local.test.threshold);

@@ -361,6 +361,48 @@ TEST(SeamRemoval, NarrowPiecesAreAbsorbed) {
   }
 }
 
+// A caller's `follows` vetoes plain merges of scraps (the final absorption asks whether the
+// union's seams can follow): here no piece may hold quadrants 0 and 1 both. Each veto sends
+// the scrap to its next neighbour; the quadrants end as two pieces instead of one, and every
+// union offered is the merged patch its layout belongs to.
+TEST(SeamRemoval, AbsorptionTakesOnlyTheMergesTheCallerAccepts) {
+  Quadrants grid(8);
+  const auto hard = grid.mesh.add_property_map<Edge_index, bool>("e:hard_seam", false).first;
+  const auto weights = grid.mesh.add_property_map<Edge_index, double>("e:weight", 1.0).first;
+  Seam_removal_options options;
+  options.min_piece_width = 0.6;  // every quadrant and every half is too narrow
+  options.dissolve_scraps = false;
+  options.scrap_darts = 0;
+  options.recut_scraps = false;
+  const Arap_tester tester;
+  const Face_index in_0 = grid.pieces[0].faces.front(), in_1 = grid.pieces[1].faces.front();
+  std::size_t offered = 0, vetoed = 0;
+  const auto follows = [&](const Patch_view& view, const Flattened_patch& piece) {
+    ++offered;
+    EXPECT_TRUE(view.is_disc());
+    EXPECT_EQ(view.number_of_faces(), piece.faces.size());
+    EXPECT_EQ(view.number_of_wedges(), piece.uv.size());
+    const bool both = std::binary_search(piece.faces.begin(), piece.faces.end(), in_0) &&
+                      std::binary_search(piece.faces.begin(), piece.faces.end(), in_1);
+    vetoed += both;
+    return !both;
+  };
+  Removal_state<Arap_tester> state(grid.mesh, grid.seams, grid.seam_vertices, hard, weights, grid.pieces,
+                                   tester, options);
+  Seam_removal_result result;
+  internal::absorb_small_pieces(state, Mean_unnaturalness{}, options, result, {}, follows);
+  const std::vector<Flattened_patch> pieces = state.take_pieces();
+  ASSERT_EQ(pieces.size(), 2u);
+  EXPECT_EQ(result.absorbed_small, 2u);
+  EXPECT_GT(vetoed, 0u);
+  EXPECT_EQ(offered, vetoed + result.absorbed_small);
+  for (const Flattened_patch& p : pieces) {
+    ASSERT_TRUE(std::is_sorted(p.faces.begin(), p.faces.end()));
+    EXPECT_FALSE(std::binary_search(p.faces.begin(), p.faces.end(), in_0) &&
+                 std::binary_search(p.faces.begin(), p.faces.end(), in_1));
+  }
+}
+
 TEST(SeamRemoval, HardSeamsSurvive) {
   Structural_seam_options options;
   options.seam_chains = {{0, 1500}, {200, 2500}};

@@ -417,6 +417,21 @@ std::size_t absorb_small_final_pieces(const Surface_mesh& mesh, Seam_edge_map se
     for (Edge_index e : mesh.edges())
       if (const bool was = was_seam[e.idx()] != 0; seams[e] != was) set_seam(mesh, seams, seam_vertices, e, was);
   };
+  // A merge is taken only where equalising could pull the union's seam sides within half the
+  // allowed mismatch, as the pieces' own were; else the next best neighbour is tried. A union
+  // that passes the test but cannot follow its seams fails the whole round, and the next round
+  // leaves its scraps alone and tests every merge again: triceratops at 30 cm now keeps 17
+  // absorptions in one round where it kept 16 in two.
+  Final_flattening_options equalising = options;
+  const double side_limit = options.max_mismatch / 2;
+  equalising.accept_run_error = side_limit;
+  const auto follows = [&](const Patch_view& view, const Flattened_patch& piece) {
+    const std::vector<Run_target> runs = boundary_run_targets(view);
+    if (worst_run_error(runs, piece.uv) <= side_limit) return true;
+    bool flattened = false;
+    const Developability_result r = internal::equalised_layout(view, piece.uv, equalising, flattened);
+    return r.passes && worst_run_error(runs, r.uv) <= side_limit;
+  };
   std::vector<int> left_alone;  // pieces of `before` whose absorption the seams cannot follow
   for (std::size_t round = 0; round < options.max_absorption_rounds; ++round) {
     if (round > 0) restore();
@@ -424,7 +439,7 @@ std::size_t absorb_small_final_pieces(const Surface_mesh& mesh, Seam_edge_map se
     result.scraps_left_alone = left_alone.size();
     Removal_state<Tester> state(mesh, seams, seam_vertices, hard, weights, pieces, tester, removal);
     Seam_removal_result merged;
-    internal::absorb_small_pieces(state, Mean_unnaturalness{}, removal, merged, left_alone);
+    internal::absorb_small_pieces(state, Mean_unnaturalness{}, removal, merged, left_alone, follows);
     pieces = state.take_pieces();
     sort_pieces(pieces);
     const std::size_t changed = merged.absorbed_small + merged.recut_small + merged.darted_small + merged.dissolved_small;
@@ -453,10 +468,15 @@ std::size_t absorb_small_final_pieces(const Surface_mesh& mesh, Seam_edge_map se
       made_by_absorption[k] = faces.size() != before[b].faces.size() ||
                               std::any_of(faces.begin(), faces.end(), [&](Face_index f) { return piece_before[f] != b; });
     }
+    // Every piece of `before` in `piece`, the one it grew from too: narrow pieces are absorbed
+    // as well as scraps, and one left out of this was absorbed again, the round failed the same
+    // way and every absorption was undone (triceratops in the tool's millimetres: all 24, 56
+    // pieces for 32). A piece left alone may still take a scrap in; that scrap is left alone
+    // next time if the union cannot follow.
     auto leave_scraps_of = [&](const Flattened_patch& piece) {
       for (Face_index f : piece.faces) {
         const int b = piece_before[f];
-        if (is_scrap(before[b]) && std::find(left_alone.begin(), left_alone.end(), b) == left_alone.end()) left_alone.push_back(b);
+        if (std::find(left_alone.begin(), left_alone.end(), b) == left_alone.end()) left_alone.push_back(b);
       }
     };
     bool absorbed_piece_left = false;

@@ -31,6 +31,7 @@
 
 #include <algorithm>
 #include <array>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -440,6 +441,15 @@ class Removal_state {
     ev.darts = std::move(split.cut);
     ev.piece = std::move(split.passed.front());
     return ev;
+  }
+
+  /// The patch that merging a and b across `edges` would make (a alone, `edges` inside it, if
+  /// a == b): the view an evaluation of that merge flattened, whose wedges its piece's
+  /// layout is indexed by.
+  Patch_view merged_view(std::vector<Edge_index> edges, int a, int b) const {
+    std::sort(edges.begin(), edges.end());
+    std::shared_lock<std::shared_mutex> lock(mutex_);
+    return view_without(edges, faces_of(a, b));
   }
 
   // Applies a passing evaluation: the seams go, b (if different) joins a, the darts come.
@@ -1194,10 +1204,13 @@ void greedy_pass(State& state, const Importance& importance,
 // each merges into the neighbour that passes and keeps shapes best (the least shape defect
 // added, then the lowest δ), the shape budget aside: a scrap left on the sheet is worse.
 // `left_alone`: pieces of the state as it was made (their indices) that stay as they are.
+// `follows`, when given, must also accept a plain merge's piece (on the merged patch) before it
+// is applied; the next best neighbour is tried where it does not.
 template <class State, class Importance>
 void absorb_small_pieces(State& state, const Importance& importance,
                          const Seam_removal_options& options, Seam_removal_result& result,
-                         const std::vector<int>& left_alone = {}) {
+                         const std::vector<int>& left_alone = {},
+                         const std::function<bool(const Patch_view&, const Flattened_patch&)>& follows = {}) {
   std::set<std::pair<int, std::size_t>> tried;  // (piece, version)
   for (int p : left_alone) tried.insert({p, 0});
   auto small = [&](int p) {
@@ -1255,16 +1268,24 @@ void absorb_small_pieces(State& state, const Importance& importance,
       int best = -1;
       const std::vector<Edge_index>* best_edges = nullptr;
       Removal_evaluation best_ev;
+      std::vector<std::size_t> passing;
       for (std::size_t k = 0; k < merges.size(); ++k) {
-        const int q = merges[k].first;
-        Removal_evaluation& ev = evaluations[k];
         ++result.tests;
-        if (ev.passes && (best < 0 || ev.defect_change < best_ev.defect_change ||
-                          (ev.defect_change == best_ev.defect_change && ev.delta < best_ev.delta))) {
-          best = q;
-          best_edges = merges[k].second;
-          best_ev = std::move(ev);
-        }
+        if (evaluations[k].passes) passing.push_back(k);
+      }
+      // The least shape defect added, then the lowest δ; the first of equals.
+      std::stable_sort(passing.begin(), passing.end(), [&](std::size_t x, std::size_t y) {
+        const Removal_evaluation &ex = evaluations[x], &ey = evaluations[y];
+        return ex.defect_change < ey.defect_change || (ex.defect_change == ey.defect_change && ex.delta < ey.delta);
+      });
+      for (std::size_t k : passing) {
+        const int q = merges[k].first;
+        if (follows && !follows(state.merged_view(*merges[k].second, std::min(p, q), std::max(p, q)), evaluations[k].piece))
+          continue;
+        best = q;
+        best_edges = merges[k].second;
+        best_ev = std::move(evaluations[k]);
+        break;
       }
       if (best >= 0) {
         state.apply(*best_edges, std::min(p, best), std::max(p, best), std::move(best_ev));
