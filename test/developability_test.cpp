@@ -727,9 +727,12 @@ TEST(PieceSplitting, TheElephantsPiecesGetCompactAndStayValid) {
   EXPECT_GT(blended.absorbed_small + blended.dissolved_small + blended.darted_small, 0u);
   EXPECT_GT(blended.absorption_rounds, 1u);
   EXPECT_GT(blended.scraps_left_alone, 0u);
-  const Pattern_check finished_blended = check_patterns(prepared_blended.mesh,
-      prepared_blended.mesh.property_map<Edge_index, bool>("e:seam").first,
-      prepared_blended.mesh.property_map<Vertex_index, bool>("v:seam").first, pieces_blended);
+  // The check of finished pieces on a copy's own seams.
+  const auto check_finished = [](Prepared_mesh& copy, const std::vector<Flattened_patch>& finished_pieces) {
+    return check_patterns(copy.mesh, copy.mesh.property_map<Edge_index, bool>("e:seam").first,
+                          copy.mesh.property_map<Vertex_index, bool>("v:seam").first, finished_pieces);
+  };
+  const Pattern_check finished_blended = check_finished(prepared_blended, pieces_blended);
   EXPECT_LT(finished_blended.worst_seam_mismatch, 0.005);
   EXPECT_LE(finished_blended.worst_delta, options.local.test.threshold);
   EXPECT_EQ(finished_blended.flipped_faces + finished_blended.self_overlapping_pieces, 0u);
@@ -747,9 +750,7 @@ TEST(PieceSplitting, TheElephantsPiecesGetCompactAndStayValid) {
   EXPECT_EQ(one_round.absorption_rounds, 1u);
   EXPECT_EQ(rounds.absorption_rounds, 1u);
   EXPECT_EQ(rounds.scraps_left_alone, 0u);
-  const Pattern_check finished_once = check_patterns(prepared_once.mesh,
-      prepared_once.mesh.property_map<Edge_index, bool>("e:seam").first,
-      prepared_once.mesh.property_map<Vertex_index, bool>("v:seam").first, pieces_once);
+  const Pattern_check finished_once = check_finished(prepared_once, pieces_once);
   EXPECT_LT(finished_once.worst_seam_mismatch, 0.005);
   const Pattern_check finished = check_patterns(mesh, seams, seam_vertices, pieces);
   EXPECT_LT(finished.worst_seam_mismatch, 0.005);
