@@ -21,6 +21,11 @@ target_link_libraries(pipeline_benchmark PRIVATE plushseg_instances benchmark::b
 target_compile_definitions(pipeline_benchmark PRIVATE
   PLUSHSEG_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
+# These three parse the same library headers with the same flags: parse them once.
+target_precompile_headers(structural_seams_benchmark PRIVATE <plushseg/pipeline.h> <benchmark/benchmark.h>)
+target_precompile_headers(developability_benchmark REUSE_FROM structural_seams_benchmark)
+target_precompile_headers(pipeline_benchmark REUSE_FROM structural_seams_benchmark)
+
 if(BUILD_TESTING)
   # A smoke run on the smallest mesh, so that the benchmarks keep working; the figures
   # themselves come from a full run (README, "Benchmarks").

@@ -3,6 +3,12 @@
 function(plushseg_example name pattern)
   add_executable(example_${name} ${name}.cpp)
   target_link_libraries(example_${name} PRIVATE plushseg_instances)
+  # The examples parse the same library headers with the same flags: parse them once.
+  if(NOT name STREQUAL "structural_seams")
+    target_precompile_headers(example_${name} REUSE_FROM example_structural_seams)
+  else()
+    target_precompile_headers(example_${name} PRIVATE <plushseg/pipeline.h>)
+  endif()
   if(BUILD_TESTING)
     set(arguments ${ARGN})
     list(TRANSFORM arguments PREPEND ${PROJECT_SOURCE_DIR}/data/)

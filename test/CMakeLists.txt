@@ -27,6 +27,9 @@ target_compile_definitions(plushseg_tests PRIVATE
   PLUSHSEG_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
   PLUSHSEG_TOOL_PATH="$<TARGET_FILE:plushseg_tool>")
 add_dependencies(plushseg_tests plushseg_tool)
+# Each test file spends about 40 s parsing the CGAL, Eigen and Boost headers before its own code;
+# parse them once for all of them.
+target_precompile_headers(plushseg_tests PRIVATE test_meshes.h <plushseg/pipeline.h> <gtest/gtest.h>)
 gtest_discover_tests(plushseg_tests DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
 
 if(PLUSHSEG_TEST_PACKAGE)
