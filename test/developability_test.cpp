@@ -255,6 +255,42 @@ TEST(Flattening, ReweightingLowersTheWorstAreaChangeWhereArapLeftItOnSmallFaces)
   EXPECT_EQ(flatten_arap(v, g, start.uv, reweighted, at_five).uv, flatten_arap(v, g, start.uv, plain, at_five).uv);
 }
 
+TEST(Flattening, RefactorizingInTheOrderFoundBeforeSolvesAsAFreshFactorisationDoes) {
+  // Both orderings: under 400 unknowns the natural order, over it AMD.
+  for (const int rings : {8, 24}) {
+    Patch_fixture cap(test::polar_patch(rings, 3 * rings, [](double s, double t) {
+      return Point_3(std::sin(s) * std::cos(t), std::sin(s) * std::sin(t), std::cos(s));
+    }));
+    const Patch_view v = cap.view();
+    Patch_geometry g(v);
+    auto system = [&](const Patch_geometry& weights) {  // wedge 0 fixed, as ARAP has it
+      std::vector<Eigen::Triplet<double>> reduced;
+      for (const auto& e : internal::patch_laplacian_entries(v, weights))
+        if (e.row() > 0 && e.col() > 0) reduced.emplace_back(e.row() - 1, e.col() - 1, e.value());
+      const int n = static_cast<int>(v.number_of_wedges()) - 1;
+      Eigen::SparseMatrix<double> a(n, n);
+      a.setFromTriplets(reduced.begin(), reduced.end());
+      return a;
+    };
+    const Eigen::SparseMatrix<double> a = system(g);
+    ASSERT_EQ(a.rows() >= 400, rings == 24);
+    internal::Spd_solver reused;
+    ASSERT_TRUE(reused.compute(a));
+    for (std::size_t f = 0; f < v.number_of_faces(); f += 3)  // new values, the same pattern
+      for (double& c : g.cotangent[f]) c *= 4;
+    const Eigen::SparseMatrix<double> b = system(g);
+    ASSERT_TRUE(reused.refactorize(b));
+    internal::Spd_solver fresh;
+    ASSERT_TRUE(fresh.compute(b));
+    Eigen::MatrixXd rhs(b.rows(), 2);
+    for (Eigen::Index i = 0; i < b.rows(); ++i) rhs(i, 0) = std::sin(0.3 * i), rhs(i, 1) = std::cos(0.7 * i);
+    const Eigen::MatrixXd x = reused.solve(rhs);
+    EXPECT_EQ(x, fresh.solve(rhs));  // the same order and values: the same factor, to the bit
+    EXPECT_LT((b * x - rhs).norm(), 1e-9 * rhs.norm());
+    EXPECT_GT((a * x - rhs).norm(), 1e-3 * rhs.norm());  // and not the old system's answer
+  }
+}
+
 TEST(Flattening, LpfbKeepsEveryBoundaryEdgeAtItsLengthOnCurvedPatches) {
   // A shallow cap: not developable, but LPFB's boundary keeps its 3D lengths exactly.
   Patch_fixture cap(test::polar_patch(8, 20, [](double s, double t) {

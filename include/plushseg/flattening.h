@@ -84,6 +84,7 @@ namespace internal {
 // patch, the natural order fills in little and AMD costs more than the factorisation).
 class Spd_solver {
  public:
+  /// Orders and factorises `a`.
   bool compute(const Eigen::SparseMatrix<double>& a) {
     small_ = a.rows() < 400;
     if (small_) {
@@ -91,6 +92,17 @@ class Spd_solver {
       return natural_.info() == Eigen::Success;
     }
     amd_.compute(a);
+    return amd_.info() == Eigen::Success;
+  }
+  /// Factorises `a` in the order found for the matrix last given to compute(), which `a` must
+  /// have the pattern of: re-weighting changes the values only, and the ordering would come
+  /// out the same.
+  bool refactorize(const Eigen::SparseMatrix<double>& a) {
+    if (small_) {
+      natural_.factorize(a);
+      return natural_.info() == Eigen::Success;
+    }
+    amd_.factorize(a);
     return amd_.info() == Eigen::Success;
   }
   template <class Rhs>
@@ -376,10 +388,12 @@ inline Flattening flatten_arap(const Patch_view& patch, const Patch_geometry& g,
 
 namespace internal {
 // flatten_arap()'s iterations on the weights `g` gives; `stopped`: the monitor ended them.
+// `solver` factorises the system; with `same_pattern`, in the order it found for the last one.
 inline Flattening arap_iterations(const Patch_view& patch, const Patch_geometry& g,
                                   std::vector<Eigen::Vector2d> start, const Arap_options& options,
                                   const Flattening_monitor& monitor, std::vector<Length_target> lengths,
-                                  double length_weight, const std::vector<Run_target>& runs, bool& stopped) {
+                                  double length_weight, const std::vector<Run_target>& runs, bool& stopped,
+                                  Spd_solver& solver, bool same_pattern) {
   stopped = false;
   std::vector<std::size_t> run_start;  // index in `lengths` of each run's first edge
   for (const Run_target& r : runs) {
@@ -409,8 +423,7 @@ inline Flattening arap_iterations(const Patch_view& patch, const Patch_geometry&
     if (e.row() > 0 && e.col() > 0) reduced.emplace_back(e.row() - 1, e.col() - 1, e.value());
   Eigen::SparseMatrix<double> A(n - 1, n - 1);
   A.setFromTriplets(reduced.begin(), reduced.end());
-  internal::Spd_solver solver;
-  if (n > 1 && !solver.compute(A)) {
+  if (n > 1 && !(same_pattern ? solver.refactorize(A) : solver.compute(A))) {
     out.message = "ARAP factorisation failed";
     return out;
   }
@@ -477,8 +490,9 @@ inline Flattening flatten_arap(const Patch_view& patch, const Patch_geometry& g,
                                const Flattening_monitor& monitor, std::vector<Length_target> lengths,
                                double length_weight, const std::vector<Run_target>& runs) {
   bool stopped = false;
-  Flattening out =
-      internal::arap_iterations(patch, g, std::move(start), options, monitor, lengths, length_weight, runs, stopped);
+  internal::Spd_solver solver;  // the rounds below change the weights, not the pattern
+  Flattening out = internal::arap_iterations(patch, g, std::move(start), options, monitor, lengths, length_weight,
+                                             runs, stopped, solver, false);
   if (options.reweight_rounds == 0 || stopped || !out.ok) return out;
   Patch_geometry weighted = g;  // the monitor still measures on `g`: only the weights change
   std::vector<double> change(patch.number_of_faces(), 0.0);
@@ -493,7 +507,7 @@ inline Flattening flatten_arap(const Patch_view& patch, const Patch_geometry& g,
       if (change[f] >= options.reweight_share * worst)
         for (double& c : weighted.cotangent[f]) c *= options.reweight_factor;
     Flattening next = internal::arap_iterations(patch, weighted, out.uv, options, monitor, lengths, length_weight,
-                                                runs, stopped);
+                                                runs, stopped, solver, true);
     if (!next.ok) break;
     out = std::move(next);
     if (stopped) break;
