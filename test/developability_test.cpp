@@ -255,6 +255,20 @@ TEST(Flattening, ReweightingLowersTheWorstAreaChangeWhereArapLeftItOnSmallFaces)
   EXPECT_EQ(flatten_arap(v, g, start.uv, reweighted, at_five).uv, flatten_arap(v, g, start.uv, plain, at_five).uv);
 }
 
+TEST(Flattening, ClosestRotationIsTheRotationPartAtAnyScale) {
+  const Eigen::Matrix2d turn = Eigen::Rotation2Dd(0.9).toRotationMatrix();
+  const Eigen::Matrix2d stretch = (Eigen::Matrix2d() << 3, 0.5, 0.5, 1).finished();  // symmetric positive
+  // Squares that would underflow or overflow as well as ordinary ones.
+  for (const double scale : {1.0, 1e-170, 1e170}) {
+    const Eigen::Matrix2d r = internal::closest_rotation(scale * turn * stretch);
+    EXPECT_LT((r - turn).norm(), 1e-12) << scale;
+  }
+  EXPECT_EQ(internal::closest_rotation(Eigen::Matrix2d::Zero()), Eigen::Matrix2d::Identity());
+  // Never a reflection: a mirror gives a rotation.
+  const Eigen::Matrix2d r = internal::closest_rotation((Eigen::Matrix2d() << 1, 0, 0, -1).finished() * turn);
+  EXPECT_NEAR(r.determinant(), 1, 1e-12);
+}
+
 TEST(Flattening, RefactorizingInTheOrderFoundBeforeSolvesAsAFreshFactorisationDoes) {
   // Both orderings: under 400 unknowns the natural order, over it AMD.
   for (const int rings : {8, 24}) {

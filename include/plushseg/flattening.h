@@ -138,7 +138,10 @@ inline std::vector<Eigen::Triplet<double>> patch_laplacian_entries(const Patch_v
 // The rotation closest to a 2×2 matrix (polar decomposition), never a reflection.
 inline Eigen::Matrix2d closest_rotation(const Eigen::Matrix2d& s) {
   const double a = s(0, 0) + s(1, 1), b = s(1, 0) - s(0, 1);
-  const double n = std::hypot(a, b);
+  // std::hypot's guard against overflow took a twentieth of a whole run; it is kept for the
+  // squares that would overflow or underflow.
+  const double n2 = a * a + b * b;
+  const double n = std::isnormal(n2) ? std::sqrt(n2) : std::hypot(a, b);
   if (!(n > 0)) return Eigen::Matrix2d::Identity();
   Eigen::Matrix2d r;
   r << a / n, -b / n, b / n, a / n;
