@@ -27,6 +27,7 @@ option(PLUSHSEG_TEST_PACKAGE "Test that the installed package works for a projec
 option(PLUSHSEG_USE_TBB "Run independent work in parallel with TBB when it is found" ON)
 option(PLUSHSEG_BUILD_FUZZERS "Build the libFuzzer targets (Clang only; the debug preset)" OFF)
 set(PLUSHSEG_FUZZ_SECONDS 60 CACHE STRING "How long CTest runs each fuzz target")
+option(PLUSHSEG_BUILD_FUZZ_REPLAYS "Without PLUSHSEG_BUILD_FUZZERS: the fuzz targets as replay programs that run the seed corpus and the regressions" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 
@@ -76,7 +77,9 @@ add_subdirectory(src)
 
 if(BUILD_TESTING AND PLUSHSEG_BUILD_TESTS)
   add_subdirectory(test)
-  add_subdirectory(fuzz)
+  if(PLUSHSEG_BUILD_FUZZERS OR PLUSHSEG_BUILD_FUZZ_REPLAYS)
+    add_subdirectory(fuzz)
+  endif()
 endif()
 if(PLUSHSEG_BUILD_EXAMPLES)
   add_subdirectory(examples)

@@ -30,6 +30,8 @@ add_library(plushseg_io STATIC
 target_include_directories(plushseg_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/io)
 target_link_libraries(plushseg_io PUBLIC plushseg_instances nlohmann_json::nlohmann_json
                       PRIVATE PkgConfig::CAIRO PkgConfig::POLYCLIPPING)
+# Seven of the eight writers parse these headers (CGAL's mesh and Eigen); parse them once.
+target_precompile_headers(plushseg_io PRIVATE <plushseg/mesh_preparation.h> <plushseg/local_seams.h>)
 if(PLUSHSEG_BUILD_FUZZERS)
   target_compile_options(plushseg_io PRIVATE -fsanitize=fuzzer-no-link)  # the sheet, for pipeline_fuzzer
 endif()
