@@ -264,9 +264,10 @@ TEST(Flattening, ClosestRotationIsTheRotationPartAtAnyScale) {
     EXPECT_LT((r - turn).norm(), 1e-12) << scale;
   }
   EXPECT_EQ(internal::closest_rotation(Eigen::Matrix2d::Zero()), Eigen::Matrix2d::Identity());
-  // Never a reflection: a mirror gives a rotation.
-  const Eigen::Matrix2d r = internal::closest_rotation((Eigen::Matrix2d() << 1, 0, 0, -1).finished() * turn);
-  EXPECT_NEAR(r.determinant(), 1, 1e-12);
+  // Never a reflection: for a matrix that mirrors, the rotation nearest it.
+  const Eigen::Matrix2d mirrored = turn * (Eigen::Matrix2d() << 3, 0, 0, -1).finished();
+  ASSERT_LT(mirrored.determinant(), 0);
+  EXPECT_LT((internal::closest_rotation(mirrored) - turn).norm(), 1e-12);
 }
 
 TEST(Flattening, RefactorizingInTheOrderFoundBeforeSolvesAsAFreshFactorisationDoes) {

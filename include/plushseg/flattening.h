@@ -87,12 +87,9 @@ class Spd_solver {
   /// Orders and factorises `a`.
   bool compute(const Eigen::SparseMatrix<double>& a) {
     small_ = a.rows() < 400;
-    if (small_) {
-      natural_.compute(a);
-      return natural_.info() == Eigen::Success;
-    }
-    amd_.compute(a);
-    return amd_.info() == Eigen::Success;
+    if (small_) natural_.analyzePattern(a);
+    else amd_.analyzePattern(a);
+    return refactorize(a);
   }
   /// Factorises `a` in the order found for the matrix last given to compute(), which `a` must
   /// have the pattern of: re-weighting changes the values only, and the ordering would come
