@@ -26,6 +26,7 @@ add_library(plushseg_io STATIC
   io/patterns_obj.cpp
   io/pattern_sheet.cpp
   io/sheet_drawing.cpp
+  io/sheet_labels.cpp
   io/model_pictures.cpp)
 target_include_directories(plushseg_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/io)
 target_link_libraries(plushseg_io PUBLIC plushseg_instances nlohmann_json::nlohmann_json

@@ -8,12 +8,14 @@
 #include <plushseg_io/model_pictures.h>
 #include <plushseg_io/pattern_sheet.h>
 #include <plushseg_io/sheet_drawing.h>
+#include <plushseg_io/sheet_labels.h>
 
 #include <gtest/gtest.h>
 #include <libxml/parser.h>
 #include <libxml/tree.h>
 
 #include <map>
+#include <set>
 
 namespace plushseg {
 namespace {
@@ -115,6 +117,10 @@ void expect_matching_notches(const io::Pattern_sheet& sheet) {
   std::size_t pairs = 0;
   for (const auto& piece : sheet.pieces)
     for (const auto& side : piece.seams) {
+      if (side.dart) {  // a dart is marked by its fold line and tip, not notched
+        EXPECT_TRUE(side.notch_arc.empty()) << side.label;
+        continue;
+      }
       for (const std::string& label : side.partners) {
         const io::Sheet_seam_side* other = find_side(sheet, label);
         ASSERT_NE(other, nullptr) << side.label << " -> " << label;
@@ -180,6 +186,23 @@ TEST(PatternSheet, CubeGivesSixSquaresWithExactAllowance) {
   EXPECT_NEAR(area(square.cutting.front()), rounded, 2e-4 * rounded);
   EXPECT_LT(sheet.worst_mismatch, 1e-6);
   expect_matching_notches(sheet);
+  // Room for everything: the name, the cut count, "(also …)", the grain label and all four seam
+  // labels at full size, each at its side's middle.
+  const std::vector<io::Sheet_label> labels = io::place_piece_labels(square, io::sheet_text_measure());
+  ASSERT_EQ(labels.size(), 8u);
+  std::set<int> sides;
+  for (const io::Sheet_label& l : labels) {
+    EXPECT_GT(l.width, 0);
+    EXPECT_GT(l.height, 0);
+    if (l.side < 0) continue;
+    sides.insert(l.side);
+    const io::Sheet_seam_side& side = square.seams[static_cast<std::size_t>(l.side)];
+    EXPECT_NEAR(l.size, io::Sheet_label_options().seam_size, 1e-12);
+    EXPECT_NEAR(distance_to_polygon(l.at, square.sewing), io::Sheet_label_options().inset, 1e-6);
+    EXPECT_NEAR(CGAL::squared_distance(l.at, CGAL::midpoint(side.line.front(), side.line.back())),
+                std::pow(io::Sheet_label_options().inset, 2), 1e-6);
+  }
+  EXPECT_EQ(sides.size(), 4u);
 }
 
 TEST(PatternSheet, TriceratopsSheetIsSewableAndItsFilesAreRight) {
@@ -194,6 +217,27 @@ TEST(PatternSheet, TriceratopsSheetIsSewableAndItsFilesAreRight) {
   EXPECT_NEAR(sheet.worst_mismatch, run.check.worst_seam_mismatch, 1e-9);
   EXPECT_TRUE(io::pieces_are_disjoint(sheet));
   expect_matching_notches(sheet);
+  // Its pieces are a few millimetres wide here, with many short sides and darts: the labels
+  // that are drawn never cover each other, and each dart is named once.
+  const io::Text_measure measure = io::sheet_text_measure();
+  std::size_t darts = 0, dart_labels = 0, labelled = 0, sides = 0;
+  for (const auto& piece : sheet.pieces) {
+    const std::vector<io::Sheet_label> labels = io::place_piece_labels(piece, measure);
+    ASSERT_GE(labels.size(), 2u);  // name and cut count always
+    for (std::size_t i = 0; i < labels.size(); ++i) {
+      for (std::size_t j = i + 1; j < labels.size(); ++j)
+        if (labels[i].side >= 0 || labels[j].side >= 0)
+          EXPECT_FALSE(io::labels_overlap(labels[i], labels[j])) << piece.name << ": " << labels[i].text << " / " << labels[j].text;
+      if (labels[i].side >= 0) {
+        ++labelled;
+        dart_labels += piece.seams[static_cast<std::size_t>(labels[i].side)].dart;
+      }
+    }
+    for (const auto& side : piece.seams) darts += side.dart, sides += !side.dart;
+  }
+  EXPECT_GT(darts, 0u);
+  EXPECT_LE(2 * dart_labels, darts);
+  EXPECT_GT(labelled, 0u);
   // Every piece is cut: drawn ones count their copies, and every final piece maps to one.
   std::size_t cut = 0;
   for (const auto& piece : sheet.pieces) cut += static_cast<std::size_t>(piece.copies);
@@ -348,6 +392,103 @@ TEST(PatternSheet, MirrorImagePiecesAreDrawnOnceAndCutReversed) {
 
 // Both sides of every seam agree to 0.5 % on every data mesh, with no flip and no overlap.
 class Data_mesh_seams : public ::testing::TestWithParam<const char*> {};
+
+// Label boxes: overlap by the separating axes of the two boxes.
+TEST(SheetLabels, BoxesOverlapOnlyWhereTheyMeet) {
+  auto box = [](double x, double y, double angle, double w, double h) {
+    io::Sheet_label l;
+    l.at = Point_2(x, y);
+    l.direction = Vector_2(std::cos(angle), std::sin(angle));
+    l.width = w;
+    l.height = h;
+    return l;
+  };
+  const io::Sheet_label a = box(0, 0, 0, 10, 2);
+  EXPECT_TRUE(io::labels_overlap(a, box(9, 0, 0, 10, 2)));
+  EXPECT_FALSE(io::labels_overlap(a, box(10.5, 0, 0, 10, 2)));
+  EXPECT_TRUE(io::labels_overlap(a, box(10.5, 0, 0, 10, 2), 1.0));  // clearance 1: they come within 0.5
+  EXPECT_FALSE(io::labels_overlap(a, box(0, 2.5, 0, 10, 2)));
+  // Crossed: a vertical box through the middle of a horizontal one; one beside its end.
+  EXPECT_TRUE(io::labels_overlap(a, box(0, 0, M_PI / 2, 10, 2)));
+  EXPECT_FALSE(io::labels_overlap(a, box(6.5, 0, M_PI / 2, 10, 2)));
+  // A square turned by 45° off a corner: its bounding box meets the other square, it does not
+  // (its side is 0.9·√2 > 1 from its centre along the diagonal); nearer in, it does.
+  EXPECT_FALSE(io::labels_overlap(box(0, 0, 0, 2, 2), box(1.9, 1.9, M_PI / 4, 2, 2)));
+  EXPECT_TRUE(io::labels_overlap(box(0, 0, 0, 2, 2), box(1.6, 1.6, M_PI / 4, 2, 2)));
+}
+
+// A hand-made piece: a 60 mm square whose bottom is cut into ten 6 mm sides, with a 20 mm dart
+// into it from the top. With labels 0.6 × size wide per byte, the short sides' labels cannot
+// all stand inside: none touches another, the long sides keep theirs at full size inside, the
+// short ones alternate with the seam allowance, and the dart gets one label.
+TEST(SheetLabels, ShortSidesGiveWayAndADartIsNamedOnce) {
+  io::Sheet_piece piece;
+  piece.name = "Q";
+  const auto side = [&](const std::string& label, const std::string& partner, std::vector<Point_2> line, bool dart) {
+    io::Sheet_seam_side s;
+    s.label = label;
+    if (!partner.empty()) s.partners = {partner};
+    s.dart = dart;
+    s.line = std::move(line);
+    for (std::size_t i = 1; i < s.line.size(); ++i) s.length += std::sqrt(CGAL::squared_distance(s.line[i - 1], s.line[i]));
+    for (std::size_t i = 0; i + 1 < s.line.size(); ++i) piece.sewing.push_back(s.line[i]);  // counter-clockwise
+    piece.seams.push_back(s);
+  };
+  for (int k = 0; k < 10; ++k)
+    side("Q" + std::to_string(k + 1), "R" + std::to_string(k + 1), {Point_2(6 * k, 0), Point_2(6 * k + 6, 0)}, false);
+  side("Q11", "S1", {Point_2(60, 0), Point_2(60, 60)}, false);                      // 10
+  side("Q12", "", {Point_2(60, 60), Point_2(33, 60)}, false);                       // 11
+  side("Q13", "Q14", {Point_2(33, 60), Point_2(30, 40)}, true);                     // 12, the dart
+  side("Q14", "Q13", {Point_2(30, 40), Point_2(27, 60)}, true);                     // 13
+  side("Q15", "", {Point_2(27, 60), Point_2(0, 60), Point_2(0, 0)}, false);         // 14
+  piece.label_at = Point_2(45, 30);
+  piece.grain_from = Point_2(45, 40);
+  piece.grain_to = Point_2(45, 20);
+  const io::Text_measure fixed = [](const std::string& text, double size, bool) {
+    return std::pair<double, double>(0.6 * size * static_cast<double>(text.size()), size);
+  };
+  const std::vector<io::Sheet_label> labels = io::place_piece_labels(piece, fixed);
+  std::map<int, const io::Sheet_label*> by_side;
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    for (std::size_t j = i + 1; j < labels.size(); ++j)
+      EXPECT_FALSE(io::labels_overlap(labels[i], labels[j], io::Sheet_label_options().clearance))
+          << labels[i].text << " / " << labels[j].text;
+    if (labels[i].side >= 0) by_side[labels[i].side] = &labels[i];
+  }
+  EXPECT_EQ(labels[0].text, "Q");
+  EXPECT_TRUE(labels[0].bold);
+  EXPECT_EQ(labels[1].text, "cut 1");
+  // The long sides, at full size, at their middles.
+  for (int s : {10, 11, 14}) {
+    ASSERT_TRUE(by_side.count(s)) << s;
+    EXPECT_NEAR(by_side[s]->size, io::Sheet_label_options().seam_size, 1e-12);
+  }
+  EXPECT_EQ(by_side[10]->text, "Q11 \u2194 S1");
+  EXPECT_NEAR(by_side[10]->at.x(), 60 - io::Sheet_label_options().inset, 1e-9);
+  EXPECT_NEAR(by_side[10]->at.y(), 30, 1e-9);
+  EXPECT_EQ(by_side[14]->text, "Q15 hem");
+  // One dart: from the middle of its mouth, (30, 60), to its tip at (30, 40); named once.
+  const std::vector<io::Sheet_dart> darts = io::piece_darts(piece);
+  ASSERT_EQ(darts.size(), 1u);
+  EXPECT_EQ(darts[0].side_a, 12u);
+  EXPECT_EQ(darts[0].side_b, 13u);
+  EXPECT_NEAR(CGAL::squared_distance(darts[0].mouth, Point_2(30, 60)), 0, 1e-18);
+  EXPECT_NEAR(CGAL::squared_distance(darts[0].tip, Point_2(30, 40)), 0, 1e-18);
+  EXPECT_EQ(by_side.count(12) + by_side.count(13), 1u);
+  EXPECT_EQ((by_side.count(12) ? by_side[12] : by_side[13])->text, "dart");
+  // "Q1 ↔ R1" is 9 bytes: 14 mm at full size, 9.7 mm at the smallest, on sides 6 mm apart. No
+  // two neighbours' labels fit on one side of the sewing line, so most take turns inside and
+  // in the seam allowance (below the bottom, y < 0).
+  std::size_t short_labelled = 0, in_allowance = 0;
+  for (int s = 0; s < 10; ++s) {
+    if (!by_side.count(s)) continue;
+    ++short_labelled;
+    in_allowance += by_side[s]->at.y() < 0;
+    if (s + 1 < 10 && by_side.count(s + 1)) EXPECT_NE(by_side[s]->at.y() > 0, by_side[s + 1]->at.y() > 0) << s;
+  }
+  EXPECT_GE(short_labelled, 7u);
+  EXPECT_GE(in_allowance, 3u);
+}
 
 TEST_P(Data_mesh_seams, SidesAgreeWithinHalfAPercent) {
   const Sheet_run run = make_sheet(test::data_path(GetParam()), io::Sheet_options());

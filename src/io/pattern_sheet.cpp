@@ -382,9 +382,12 @@ Pattern_sheet make_pattern_sheet(const Prepared_mesh& prepared,
   }
   // Notches: at each run's start (a junction) and at equal shares of its length, so that the
   // two sides of a seam, equally long, carry them at the same arc length. The share count
-  // comes from the model length, which both sides have exactly.
+  // comes from the model length, which both sides have exactly. A dart's sides get none: a
+  // slit across the allowance's width from a dart's side runs over the narrow wedge into the
+  // piece (triceratops' darts are mostly under 5 mm), and its fold line and tip mark it.
   for (Sheet_piece& piece : all)
     for (Sheet_seam_side& side : piece.seams) {
+      if (side.dart) continue;
       const int shares = std::max(1, static_cast<int>(std::lround(side.length_3d / options.notch_spacing)));
       for (int s = 0; s < shares; ++s) {
         side.notch_arc.push_back(side.length * s / shares);

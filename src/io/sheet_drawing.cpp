@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include <plushseg_io/sheet_drawing.h>
+#include <plushseg_io/sheet_labels.h>
 
 #include <plushseg/errors.h>
 
@@ -31,9 +32,11 @@ void check(cairo_surface_t* surface, const char* what) {
 }
 
 // Text centred at (x, y) in the current user space (mm), turned by `angle`.
-void centred_text(cairo_t* cr, const std::string& text, double x, double y, double size, double angle = 0) {
+void centred_text(cairo_t* cr, const std::string& text, double x, double y, double size, double angle = 0,
+                  bool bold = false) {
   cairo_save(cr);
-  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
+                         bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
   cairo_set_font_size(cr, size);
   cairo_text_extents_t e;
   cairo_text_extents(cr, text.c_str(), &e);
@@ -58,17 +61,10 @@ std::string join(const std::vector<std::string>& parts, const std::string& with)
   return out;
 }
 
-std::string cut_text(const Sheet_piece& piece) {
-  if (piece.copies == 1) return "cut 1";
-  std::string text = "cut " + std::to_string(piece.copies);
-  if (piece.mirrored_copy) text += piece.copies == 2 ? ", one reversed" : ", reversed as marked";
-  return text;
-}
-
 // Draws the sheet in millimetres, the sheet's y axis pointing up the page.
 class Sheet_painter {
  public:
-  Sheet_painter(cairo_t* cr, const Pattern_sheet& sheet) : cr_(cr), sheet_(sheet) {}
+  Sheet_painter(cairo_t* cr, const Pattern_sheet& sheet) : cr_(cr), sheet_(sheet), measure_(sheet_text_measure()) {}
 
   void draw() {
     for (std::size_t k = 0; k < sheet_.pieces.size(); ++k) draw_piece(sheet_.pieces[k], piece_colour(k));
@@ -116,56 +112,18 @@ class Sheet_painter {
       cairo_line_to(cr_, x(to), y(to));
       cairo_stroke(cr_);
     }
-    // Seam labels, inside the sewing line at each side's middle; darts with fold line and tip.
-    std::vector<bool> dart_drawn(piece.seams.size(), false);
-    for (std::size_t r = 0; r < piece.seams.size(); ++r) {
-      const Sheet_seam_side& side = piece.seams[r];
-      if (side.line.size() < 2) continue;
-      double half = side.length / 2, s = 0;
-      Point_2 middle = side.line.front();
-      Vector_2 direction(1, 0);
-      for (std::size_t i = 1; i < side.line.size(); ++i) {
-        const double l = std::sqrt(CGAL::squared_distance(side.line[i - 1], side.line[i]));
-        if (s + l >= half && l > 0) {
-          direction = (side.line[i] - side.line[i - 1]) / l;
-          middle = side.line[i - 1] + (half - s) / l * (side.line[i] - side.line[i - 1]);
-          break;
-        }
-        s += l;
-      }
-      const Vector_2 inward(-direction.y(), direction.x());
-      const Point_2 at = middle + 3.2 * inward;
-      std::string text = side.label;
-      if (side.dart)
-        text += " dart " + join(side.partners, "/");
-      else
-        text += side.partners.empty() ? " hem" : " \u2194 " + join(side.partners, "/");
-      cairo_set_source_rgb(cr_, 0.1, 0.1, 0.1);
-      centred_text(cr_, text, x(at), y(at), 2.6, upright(direction));
-      if (side.dart && !dart_drawn[r]) {
-        // The partner side on this piece: its tip is where this side ends or starts.
-        for (std::size_t q = 0; q < piece.seams.size(); ++q) {
-          const Sheet_seam_side& other = piece.seams[q];
-          if (q == r || !other.dart || std::find(side.partners.begin(), side.partners.end(), other.label) == side.partners.end())
-            continue;
-          dart_drawn[r] = dart_drawn[q] = true;
-          const bool tip_at_end = CGAL::squared_distance(side.line.back(), other.line.front()) <
-                                  CGAL::squared_distance(side.line.front(), other.line.back());
-          const Point_2 tip = tip_at_end ? side.line.back() : side.line.front();
-          const Point_2 a = tip_at_end ? side.line.front() : side.line.back();
-          const Point_2 b = tip_at_end ? other.line.back() : other.line.front();
-          const Point_2 mouth = CGAL::midpoint(a, b);
-          const double dots[] = {0.6, 0.9};
-          cairo_set_dash(cr_, dots, 2, 0);
-          cairo_set_line_width(cr_, 0.25);
-          cairo_move_to(cr_, x(mouth), y(mouth));
-          cairo_line_to(cr_, x(tip), y(tip));
-          cairo_stroke(cr_);
-          cairo_set_dash(cr_, nullptr, 0, 0);
-          cairo_arc(cr_, x(tip), y(tip), 0.8, 0, 2 * M_PI);
-          cairo_fill(cr_);
-        }
-      }
+    // Darts: fold line and tip.
+    for (const Sheet_dart& dart : piece_darts(piece)) {
+      const double dots[] = {0.6, 0.9};
+      cairo_set_source_rgb(cr_, 0, 0, 0);
+      cairo_set_dash(cr_, dots, 2, 0);
+      cairo_set_line_width(cr_, 0.25);
+      cairo_move_to(cr_, x(dart.mouth), y(dart.mouth));
+      cairo_line_to(cr_, x(dart.tip), y(dart.tip));
+      cairo_stroke(cr_);
+      cairo_set_dash(cr_, nullptr, 0, 0);
+      cairo_arc(cr_, x(dart.tip), y(dart.tip), 0.8, 0, 2 * M_PI);
+      cairo_fill(cr_);
     }
     // Grain line: an arrow pointing down the toy (the way the pile strokes).
     cairo_set_source_rgb(cr_, 0, 0, 0);
@@ -183,20 +141,13 @@ class Sheet_painter {
         cairo_line_to(cr_, x(q), y(q));
       }
       cairo_stroke(cr_);
-      const Point_2 label = CGAL::midpoint(from, to) + 2.2 * n;
-      centred_text(cr_, "grain", x(label), y(label), 2.2, upright(d));
     }
-    // Name and cut count, beside the grain line.
-    Vector_2 side(1, 0);
-    if (length > 0) side = Vector_2(-(to - from).y(), (to - from).x()) / length;
-    const Point_2 name_at = piece.label_at - 7.0 * side;
-    cairo_save(cr_);
-    cairo_select_font_face(cr_, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
-    centred_text(cr_, piece.name, x(name_at), y(name_at) - 2.5, 6.0);
-    cairo_restore(cr_);
-    std::string cut = cut_text(piece);
-    centred_text(cr_, cut, x(name_at), y(name_at) + 2.8, 2.8);
-    if (!piece.also.empty()) centred_text(cr_, "(also " + join(piece.also, ", ") + ")", x(name_at), y(name_at) + 6.2, 2.4);
+    // The texts, placed so that none covers another (sheet_labels.h).
+    for (const Sheet_label& label : place_piece_labels(piece, measure_)) {
+      const double grey = label.side >= 0 ? 0.1 : 0.0;  // seam labels a shade lighter
+      cairo_set_source_rgb(cr_, grey, grey, grey);
+      centred_text(cr_, label.text, x(label.at), y(label.at), label.size, upright(label.direction), label.bold);
+    }
   }
 
   void draw_check_square() {
@@ -216,6 +167,7 @@ class Sheet_painter {
 
   cairo_t* cr_;
   const Pattern_sheet& sheet_;
+  Text_measure measure_;
 };
 
 }  // namespace

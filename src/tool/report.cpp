@@ -276,9 +276,16 @@ Json sheet_json(const io::Pattern_sheet& sheet, const io::Sheet_options& options
   j["worst_seam_mismatch"] = sheet.worst_mismatch;
   j["pieces_disjoint"] = io::pieces_are_disjoint(sheet);
   Json list = Json::array();
+  const io::Text_measure measure = io::sheet_text_measure();
+  std::size_t labelled_total = 0, sides_total = 0;
   for (const io::Sheet_piece& piece : sheet.pieces) {
-    std::size_t notches = piece.notches.size(), darts = 0;
+    std::size_t notches = piece.notches.size(), darts = 0, labelled = 0;
     for (const auto& side : piece.seams) darts += side.dart;
+    // As the sheet draws them: sides that are not darts and carry their label.
+    for (const io::Sheet_label& label : io::place_piece_labels(piece, measure))
+      labelled += label.side >= 0 && !piece.seams[static_cast<std::size_t>(label.side)].dart;
+    labelled_total += labelled;
+    sides_total += piece.seams.size() - darts;
     list.push_back({{"name", piece.name},
                     {"copies", piece.copies},
                     {"mirrored_copy", piece.mirrored_copy},
@@ -287,8 +294,11 @@ Json sheet_json(const io::Pattern_sheet& sheet, const io::Sheet_options& options
                     {"area_mm2", piece.area},
                     {"seam_sides", piece.seams.size()},
                     {"dart_sides", darts},
+                    {"labelled_sides", labelled},
                     {"notches", notches}});
   }
+  j["seam_sides"] = sides_total;  // not counting darts
+  j["labelled_seam_sides"] = labelled_total;
   j["pieces"] = list;
   return j;
 }

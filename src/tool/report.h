@@ -8,6 +8,7 @@
 #include <plushseg_io/pattern_sheet.h>
 #include <plushseg_io/patterns_obj.h>
 #include <plushseg_io/sheet_drawing.h>
+#include <plushseg_io/sheet_labels.h>
 
 #include <nlohmann/json.hpp>
 

@@ -36,7 +36,7 @@ struct Sheet_seam_side {
   std::vector<Point_2> line;  ///< along the sewing line, in the piece's direction
   double length = 0;          ///< mm, in the plane
   double length_3d = 0;       ///< mm, on the model
-  std::vector<double> notch_arc;  ///< mm along `line` of this side's notches (its start is one)
+  std::vector<double> notch_arc;  ///< mm along `line` of this side's notches (its start is one; a dart: none)
 };
 
 struct Sheet_notch {
