@@ -58,20 +58,6 @@ double polyline_length(const std::vector<Point_2>& p) {
   return l;
 }
 
-// The point at arc length s along a polyline, with the unit direction there.
-std::pair<Point_2, Vector_2> point_along(const std::vector<Point_2>& p, double s) {
-  for (std::size_t i = 1; i < p.size(); ++i) {
-    const double l = std::sqrt(CGAL::squared_distance(p[i - 1], p[i]));
-    if (s <= l || i + 1 == p.size()) {
-      const double t = l > 0 ? std::clamp(s / l, 0.0, 1.0) : 0.0;
-      const Vector_2 d = l > 0 ? (p[i] - p[i - 1]) / l : Vector_2(1, 0);
-      return {p[i - 1] + t * (p[i] - p[i - 1]), d};
-    }
-    s -= l;
-  }
-  return {p.front(), Vector_2(1, 0)};
-}
-
 double distance_to_outline(const Point_2& q, const std::vector<Point_2>& polygon) {
   double best = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < polygon.size(); ++i) {
@@ -160,7 +146,7 @@ std::vector<Point_2> outline_samples(const std::vector<Point_2>& polygon, int n,
   }
   centroid = a != 0 ? Vector_2(cx / (3 * a), cy / (3 * a)) : Vector_2(0, 0);
   std::vector<Point_2> out;
-  for (int k = 0; k < n; ++k) out.push_back(point_along(closed, length * k / n).first - centroid);
+  for (int k = 0; k < n; ++k) out.push_back(point_along_line(closed, length * k / n).first - centroid);
   return out;
 }
 
@@ -278,6 +264,19 @@ std::vector<std::pair<double, double>> pack(const std::vector<std::pair<double, 
 
 }  // namespace
 
+std::pair<Point_2, Vector_2> point_along_line(const std::vector<Point_2>& p, double s) {
+  for (std::size_t i = 1; i < p.size(); ++i) {
+    const double l = std::sqrt(CGAL::squared_distance(p[i - 1], p[i]));
+    if (s <= l || i + 1 == p.size()) {
+      const double t = l > 0 ? std::clamp(s / l, 0.0, 1.0) : 0.0;
+      const Vector_2 d = l > 0 ? (p[i] - p[i - 1]) / l : Vector_2(1, 0);
+      return {p[i - 1] + t * (p[i] - p[i - 1]), d};
+    }
+    s -= l;
+  }
+  return {p.front(), Vector_2(1, 0)};
+}
+
 Pattern_sheet make_pattern_sheet(const Prepared_mesh& prepared,
                                  const std::vector<Flattened_patch>& pieces,
                                  const Sheet_options& options) {
@@ -391,7 +390,7 @@ Pattern_sheet make_pattern_sheet(const Prepared_mesh& prepared,
       const int shares = std::max(1, static_cast<int>(std::lround(side.length_3d / options.notch_spacing)));
       for (int s = 0; s < shares; ++s) {
         side.notch_arc.push_back(side.length * s / shares);
-        const auto [q, d] = point_along(side.line, side.notch_arc.back());
+        const auto [q, d] = point_along_line(side.line, side.notch_arc.back());
         piece.notches.push_back({q, Vector_2(d.y(), -d.x())});  // right of a ccw outline: out
       }
     }
@@ -413,11 +412,11 @@ Pattern_sheet make_pattern_sheet(const Prepared_mesh& prepared,
       std::vector<bool> taken(all[i].seams.size(), false);
       for (std::size_t r = 0; r < all[j].seams.size(); ++r) {
         const auto& side = all[j].seams[r];
-        const Point_2 middle = m(point_along(side.line, side.length / 2).first);
+        const Point_2 middle = m(point_along_line(side.line, side.length / 2).first);
         double best = std::numeric_limits<double>::infinity();
         for (std::size_t q = 0; q < all[i].seams.size(); ++q) {
           const auto& other = all[i].seams[q];
-          const double d = CGAL::squared_distance(middle, point_along(other.line, other.length / 2).first);
+          const double d = CGAL::squared_distance(middle, point_along_line(other.line, other.length / 2).first);
           if (d < best) {
             best = d;
             onto[r] = q;

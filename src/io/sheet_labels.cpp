@@ -18,21 +18,6 @@ std::string join(const std::vector<std::string>& parts, const std::string& with)
   return out;
 }
 
-// The point `fraction` of the way along a side's line, and the line's direction there.
-std::pair<Point_2, Vector_2> point_along(const Sheet_seam_side& side, double fraction) {
-  const double target = fraction * side.length;
-  double s = 0;
-  for (std::size_t i = 1; i < side.line.size(); ++i) {
-    const double l = std::sqrt(CGAL::squared_distance(side.line[i - 1], side.line[i]));
-    if (s + l >= target && l > 0) {
-      const Vector_2 d = (side.line[i] - side.line[i - 1]) / l;
-      return {side.line[i - 1] + (target - s) * d, d};
-    }
-    s += l;
-  }
-  return {side.line.front(), Vector_2(1, 0)};
-}
-
 // The two sides of the dart that `side` (index r) is a side of: r and its partner on the piece.
 int dart_partner(const Sheet_piece& piece, std::size_t r) {
   const Sheet_seam_side& side = piece.seams[r];
@@ -179,7 +164,7 @@ std::vector<Sheet_label> place_piece_labels(const Sheet_piece& piece, const Text
       if (towards < 0 && side.dart) break;
       for (double size : {options.seam_size, options.min_seam_size}) {
         for (double fraction : {0.5, 1.0 / 3, 2.0 / 3}) {
-          const auto [point, direction] = point_along(side, fraction);
+          const auto [point, direction] = point_along_line(side.line, fraction * side.length);
           const Vector_2 inward(-direction.y(), direction.x());
           Sheet_label l = make(text, point + towards * options.inset * size / options.seam_size * inward, direction,
                                size, false, static_cast<int>(r));

@@ -12,6 +12,7 @@
 #include <plushseg/mesh_preparation.h>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace plushseg::io {
@@ -70,6 +71,10 @@ struct Pattern_sheet {
   double allowance = 6;
   double worst_mismatch = 0;        ///< max over seams of |L₁ − L₂| / mean, in the plane
 };
+
+/// The point at arc length `s` along the polyline `line` (clamped to its ends), with the unit
+/// direction of the line there.
+std::pair<Point_2, Vector_2> point_along_line(const std::vector<Point_2>& line, double s);
 
 /// Builds the sheet from the final pieces (their flattenings in working units) and the seams
 /// that cut them ("e:seam", "v:seam" on the prepared mesh).
