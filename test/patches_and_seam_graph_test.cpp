@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "test_meshes.h"
 
+#include <plushseg/dart_lines.h>
 #include <plushseg/patches.h>
 #include <plushseg/seam_curves.h>
 #include <plushseg/seam_graph.h>
@@ -9,6 +10,7 @@
 
 #include <cmath>
 #include <limits>
+#include <queue>
 
 #include <gtest/gtest.h>
 
@@ -337,4 +339,141 @@ TEST(SeamCurves, KeptSeamsAndCreasesKeepTheirEdges) {
   Seam_curve_options bad;
   bad.smoothing_length = 0;
   EXPECT_THROW(smooth_seam_curves(s.mesh, s.piece, s.kept, s.seams, s.seam_vertices, bad), Invalid_argument);
+}
+
+// ---- Dart lines (dart_lines.h): darts re-traced as straight lines.
+
+namespace {
+
+// A cap of the sphere (z > 0.3) with a dart from its rim to the vertex nearest the pole: the
+// cheapest edge path under a weight that grows away from the x–z plane, so that it wanders.
+struct Darted_cap {
+  Labelled_sphere s{[](const Point_3& c) { return c.z() > 0.3 ? 1u : 0u; }};
+  Vertex_index mouth, tip;
+  std::vector<Edge_index> dart;
+  double dart_length = 0;
+  Surface_mesh::Property_map<Edge_index, std::size_t> old_dart, new_dart;
+
+  Darted_cap() {
+    Surface_mesh& mesh = s.mesh;
+    double best_tip = -1, best_mouth = -1;
+    for (Vertex_index v : mesh.vertices()) {
+      const Point_3& p = mesh.point(v);
+      if (!s.seam_vertices[v] && p.z() > best_tip) best_tip = p.z(), tip = v;
+      if (s.seam_vertices[v] && p.x() + 0.3 * p.y() > best_mouth) best_mouth = p.x() + 0.3 * p.y(), mouth = v;
+    }
+    std::vector<double> cost(mesh.number_of_vertices(), std::numeric_limits<double>::infinity());
+    std::vector<Halfedge_index> via(mesh.number_of_vertices());
+    using Item = std::pair<double, Vertex_index>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+    cost[tip] = 0;
+    queue.push({0.0, tip});
+    while (!queue.empty()) {
+      const auto [c, v] = queue.top();
+      queue.pop();
+      if (c > cost[v] || v == mouth) continue;
+      for (Halfedge_index h : CGAL::halfedges_around_source(v, mesh)) {
+        const Vertex_index w = mesh.target(h);
+        if (s.seam_vertices[w] && w != mouth) continue;
+        const Point_3 m = CGAL::midpoint(mesh.point(v), mesh.point(w));
+        const double l = CGAL::Polygon_mesh_processing::edge_length(h, mesh) * (1 + 40 * m.y() * m.y());
+        if (c + l < cost[w]) {
+          cost[w] = c + l;
+          via[w] = h;
+          queue.push({c + l, w});
+        }
+      }
+    }
+    for (Vertex_index v = mouth; v != tip; v = mesh.source(via[v])) {
+      dart.push_back(mesh.edge(via[v]));
+      dart_length += CGAL::Polygon_mesh_processing::edge_length(via[v], mesh);
+      s.kept[mesh.edge(via[v])] = true;
+    }
+    seams_from_labels(mesh, s.piece, s.kept, s.seams, s.seam_vertices);
+    old_dart = mesh.add_property_map<Edge_index, std::size_t>("e:old_dart", no_dart).first;
+    new_dart = mesh.add_property_map<Edge_index, std::size_t>("e:new_dart", no_dart).first;
+  }
+  double kept_length() const {
+    double l = 0;
+    for (Edge_index e : s.mesh.edges())
+      if (s.kept[e]) l += CGAL::Polygon_mesh_processing::edge_length(s.mesh.halfedge(e), s.mesh);
+    return l;
+  }
+};
+
+}  // namespace
+
+TEST(DartLines, AWanderingDartBecomesStraightAndComesBack) {
+  Darted_cap cap;
+  Surface_mesh& mesh = cap.s.mesh;
+  ASSERT_GE(cap.dart.size(), 4u);
+  const double arc = std::acos((mesh.point(cap.mouth) - CGAL::ORIGIN) * (mesh.point(cap.tip) - CGAL::ORIGIN));
+  ASSERT_GT(cap.dart_length, 1.1 * arc) << "the test's dart should wander";
+  const std::size_t faces = mesh.number_of_faces();
+
+  const Dart_line_result r =
+      straighten_darts(mesh, cap.s.piece, cap.s.kept, cap.s.seams, cap.s.seam_vertices, cap.old_dart, cap.new_dart);
+  EXPECT_EQ(r.darts, 1u);
+  EXPECT_EQ(r.straightened, 1u);
+  EXPECT_GT(r.added_vertices, 0u);
+  EXPECT_TRUE(CGAL::is_valid_polygon_mesh(mesh));
+  EXPECT_TRUE(CGAL::is_triangle_mesh(mesh));
+  EXPECT_GT(mesh.number_of_faces(), faces);
+  // The new dart: the only kept seam, from the mouth to the tip, as long as the plane section
+  // through them (a great circle's arc on the unit sphere, for a dart this short, to 1 %, and
+  // the polyhedron lies inside it).
+  std::vector<int> valence(mesh.number_of_vertices(), 0);
+  double length = 0;
+  for (Edge_index e : mesh.edges())
+    if (cap.s.kept[e]) {
+      EXPECT_EQ(cap.new_dart[e], 0u);
+      EXPECT_TRUE(cap.s.seams[e]);
+      ++valence[mesh.vertex(e, 0)];
+      ++valence[mesh.vertex(e, 1)];
+      length += CGAL::Polygon_mesh_processing::edge_length(mesh.halfedge(e), mesh);
+    }
+  EXPECT_EQ(valence[cap.tip], 1);
+  EXPECT_EQ(valence[cap.mouth], 1);
+  for (Vertex_index v : mesh.vertices()) EXPECT_TRUE(valence[v] == 0 || valence[v] == 1 || valence[v] == 2);
+  EXPECT_LT(length, 1.01 * arc) << "old path " << cap.dart_length;
+  EXPECT_EQ(length, cap.kept_length());
+  // Pieces unchanged in number, both discs; no sliver made.
+  for (std::size_t p = 0; p < 2; ++p) EXPECT_TRUE(cap.s.is_disc(p)) << p;
+  for (Face_index f : mesh.faces()) EXPECT_GT(smallest_face_angle(mesh, f), CGAL_PI / 180) << f;
+  // Given back: the old path (split where the line crossed it) is the dart again.
+  restore_dart(mesh, cap.s.kept, cap.old_dart, cap.new_dart, 0);
+  seams_from_labels(mesh, cap.s.piece, cap.s.kept, cap.s.seams, cap.s.seam_vertices);
+  EXPECT_NEAR(cap.kept_length(), cap.dart_length, 1e-12);
+  for (Edge_index e : mesh.edges()) EXPECT_EQ(cap.s.kept[e], cap.old_dart[e] == 0u) << e;
+  EXPECT_TRUE(cap.s.is_disc(1));
+}
+
+TEST(DartLines, ADartKeepsItsConePointsAndItsEdgesWhereItMust) {
+  {  // Every vertex a cone point: the dart keeps its edges.
+    Darted_cap cap;
+    const std::size_t faces = cap.s.mesh.number_of_faces();
+    Dart_line_options options;
+    options.pinned_angle_defect = 0;
+    const Dart_line_result r = straighten_darts(cap.s.mesh, cap.s.piece, cap.s.kept, cap.s.seams,
+                                                cap.s.seam_vertices, cap.old_dart, cap.new_dart, options);
+    EXPECT_EQ(r.darts, 1u);
+    EXPECT_EQ(r.straightened, 0u);
+    EXPECT_EQ(cap.s.mesh.number_of_faces(), faces);
+    EXPECT_NEAR(cap.kept_length(), cap.dart_length, 1e-12);
+  }
+  {  // A seam that is no dart (between two pieces, or not kept) is left alone.
+    Labelled_sphere s([](const Point_3& c) { return c.z() > 0.3 ? 1u : 0u; });
+    auto old_dart = s.mesh.add_property_map<Edge_index, std::size_t>("e:old_dart", no_dart).first;
+    auto new_dart = s.mesh.add_property_map<Edge_index, std::size_t>("e:new_dart", no_dart).first;
+    const double before = s.seam_length();
+    const Dart_line_result r = straighten_darts(s.mesh, s.piece, s.kept, s.seams, s.seam_vertices, old_dart, new_dart);
+    EXPECT_EQ(r.darts, 0u);
+    EXPECT_EQ(s.seam_length(), before);
+  }
+  Darted_cap cap;
+  Dart_line_options bad;
+  bad.snap_fraction = 0.5;
+  EXPECT_THROW(straighten_darts(cap.s.mesh, cap.s.piece, cap.s.kept, cap.s.seams, cap.s.seam_vertices, cap.old_dart,
+                                cap.new_dart, bad),
+               Invalid_argument);
 }

@@ -20,6 +20,7 @@
 #include <plushseg/curvature.h>
 #include <plushseg/edge_weight.h>
 #include <plushseg/final_flattening.h>
+#include <plushseg/dart_lines.h>
 #include <plushseg/seam_curves.h>
 #include <plushseg/seam_straightening.h>
 #include <plushseg/local_seams.h>

@@ -71,6 +71,9 @@ struct Seam_curve_options {
   /// most curves (bear: 58 of 178 given back without, 23 with 4 rounds; 11 with the blends
   /// of equalising too, Final_flattening_options::blend_steps).
   std::size_t arap_reweight_rounds = 4;
+  /// smooth_piece_seams(): the darts re-traced as straight lines too (dart_lines.h), each
+  /// given back where its piece no longer passes.
+  bool straight_darts = true;
 };
 
 struct Seam_curve_result {
@@ -86,6 +89,9 @@ struct Seam_curve_result {
   std::size_t curve_parts = 0;    ///< parts `moved_by` numbers (Seam_curve_options::part_edges)
   std::size_t added_vertices = 0;
   std::size_t added_faces = 0;
+  /// smooth_piece_seams(): darts found, re-traced as straight lines (straighten_darts()), and
+  /// given back to their edges because their piece failed the test on the new outline.
+  std::size_t darts = 0, straight_darts = 0, restored_darts = 0;
 };
 
 namespace internal {
@@ -198,6 +204,51 @@ inline Face_index triangulate_quad(Surface_mesh& mesh, Face_index f, const Eleme
                                                                : mesh.face(mesh.opposite(diagonal));
   maps.face_from(g, f);
   return g;
+}
+
+// Splits edge e at t (from its halfedge's source to its target); the new vertex takes the
+// interpolated maps, the new edge its parent's. Returns the new vertex.
+inline Vertex_index split_edge_at(Surface_mesh& mesh, Edge_index e, double t, const Element_maps& maps) {
+  const Halfedge_index h = mesh.halfedge(e);
+  const Vertex_index a = mesh.source(h), b = mesh.target(h);
+  const Halfedge_index hn = CGAL::Euler::split_edge(h, mesh);  // a → x, then h: x → b
+  const Vertex_index x = mesh.target(hn);
+  mesh.point(x) = mesh.point(a) + t * (mesh.point(b) - mesh.point(a));
+  maps.vertex_between(x, a, b, t);
+  maps.edge_from(mesh.edge(hn), e);
+  return x;
+}
+
+// Cuts each face through its two zero corners that lie between a positive and a negative run
+// of its polygon (`sign_of` a vertex: −1, 0 or 1), quads into triangles. Returns the new faces.
+template <class SignOf>
+std::vector<Face_index> cut_faces_at_zero(Surface_mesh& mesh, const std::vector<Face_index>& faces, SignOf sign_of,
+                                          const Element_maps& maps) {
+  std::vector<Face_index> new_faces;
+  for (Face_index f : faces) {
+    std::vector<Halfedge_index> around;
+    for (Halfedge_index h : CGAL::halfedges_around_face(mesh.halfedge(f), mesh)) around.push_back(h);
+    const std::size_t m = around.size();
+    std::vector<Halfedge_index> cuts;
+    for (std::size_t k = 0; k < m; ++k) {
+      if (sign_of(mesh.target(around[k])) != 0) continue;
+      int before = 0, after = 0;
+      for (std::size_t s = 0; s < m && !before; ++s) before = sign_of(mesh.target(around[(k + m - s) % m]));
+      for (std::size_t s = 1; s < m && !after; ++s) after = sign_of(mesh.target(around[(k + s) % m]));
+      if (before * after < 0) cuts.push_back(around[k]);
+    }
+    if (cuts.size() != 2) throw Topology_error("seam curves: a face is crossed more than once");
+    const Halfedge_index chord = CGAL::Euler::split_face(cuts[0], cuts[1], mesh);
+    const Face_index g = mesh.face(chord) == f ? mesh.face(mesh.opposite(chord)) : mesh.face(chord);
+    maps.face_from(g, f);
+    new_faces.push_back(g);
+    for (Face_index part : {f, g})
+      if (CGAL::halfedges_around_face(mesh.halfedge(part), mesh).size() == 4)
+        new_faces.push_back(triangulate_quad(mesh, part, maps));
+      else if (CGAL::halfedges_around_face(mesh.halfedge(part), mesh).size() != 3)
+        throw Topology_error("seam curves: a cut face is neither a triangle nor a quad");
+  }
+  return new_faces;
 }
 
 // One seam segment between pieces `positive` and `negative` re-traced (see the file comment).
@@ -397,14 +448,9 @@ bool retrace_segment(Surface_mesh& mesh, FacePieceMap piece, Seam_edge_map seams
   std::vector<Face_index> cut_faces;
   for (Edge_index e : crossing) {
     const Halfedge_index h = mesh.halfedge(e);
-    const Vertex_index a = mesh.source(h), b = mesh.target(h);
-    const double t = value(a) / (value(a) - value(b));
+    const double t = value(mesh.source(h)) / (value(mesh.source(h)) - value(mesh.target(h)));
     const Face_index f1 = mesh.face(h), f2 = mesh.face(mesh.opposite(h));
-    const Halfedge_index hn = CGAL::Euler::split_edge(h, mesh);  // a → x, then h: x → b
-    const Vertex_index x = mesh.target(hn);
-    mesh.point(x) = mesh.point(a) + t * (mesh.point(b) - mesh.point(a));
-    maps.vertex_between(x, a, b, t);
-    maps.edge_from(mesh.edge(hn), e);
+    const Vertex_index x = split_edge_at(mesh, e, t, maps);
     if (local.size() <= x) local.resize(static_cast<std::size_t>(x) + 1, none);
     local[x] = static_cast<int>(u.size());
     u.push_back(0);
@@ -427,31 +473,7 @@ bool retrace_segment(Surface_mesh& mesh, FacePieceMap piece, Seam_edge_map seams
     const double x = value(v);
     return x > 0 ? 1 : x < 0 ? -1 : 0;
   };
-  std::vector<Face_index> new_faces;
-  for (Face_index f : cut_faces) {
-    // The zero corners between a positive and a negative run of the polygon.
-    std::vector<Halfedge_index> around;
-    for (Halfedge_index h : CGAL::halfedges_around_face(mesh.halfedge(f), mesh)) around.push_back(h);
-    const std::size_t m = around.size();
-    std::vector<Halfedge_index> cuts;
-    for (std::size_t k = 0; k < m; ++k) {
-      if (sign_of(mesh.target(around[k])) != 0) continue;
-      int before = 0, after = 0;
-      for (std::size_t s = 0; s < m && !before; ++s) before = sign_of(mesh.target(around[(k + m - s) % m]));
-      for (std::size_t s = 1; s < m && !after; ++s) after = sign_of(mesh.target(around[(k + s) % m]));
-      if (before * after < 0) cuts.push_back(around[k]);
-    }
-    if (cuts.size() != 2) throw Topology_error("retrace_segment: a face is crossed more than once");
-    const Halfedge_index chord = CGAL::Euler::split_face(cuts[0], cuts[1], mesh);
-    const Face_index g = mesh.face(chord) == f ? mesh.face(mesh.opposite(chord)) : mesh.face(chord);
-    maps.face_from(g, f);
-    new_faces.push_back(g);
-    for (Face_index part : {f, g})
-      if (CGAL::halfedges_around_face(mesh.halfedge(part), mesh).size() == 4)
-        new_faces.push_back(triangulate_quad(mesh, part, maps));
-      else if (CGAL::halfedges_around_face(mesh.halfedge(part), mesh).size() != 3)
-        throw Topology_error("retrace_segment: a cut face is neither a triangle nor a quad");
-  }
+  const std::vector<Face_index> new_faces = cut_faces_at_zero(mesh, cut_faces, sign_of, maps);
   // Labels from the signs; faces with only zero corners keep theirs.
   touched_faces = corridor;
   touched_faces.insert(touched_faces.end(), new_faces.begin(), new_faces.end());

@@ -218,6 +218,9 @@ Json seam_curves_json(const Seam_curve_result& r) {
               {"kept_for_discs", r.kept_curves},
               {"pieces_that_gave_curves_back", r.restored_pieces},
               {"curves_given_back", r.undone_curves},
+              {"darts", r.darts},
+              {"straight_darts", r.straight_darts},
+              {"darts_given_back", r.restored_darts},
               {"added_vertices", r.added_vertices},
               {"added_faces", r.added_faces}};
 }

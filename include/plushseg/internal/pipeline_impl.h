@@ -337,6 +337,23 @@ PLUSHSEG_DECL Seam_curve_result smooth_piece_seams(Prepared_mesh& prepared, Stru
   for (std::size_t p = 0; p < pieces.size(); ++p) old_delta[p] = pieces[p].delta;
   auto moved_by = mesh.add_property_map<Face_index, int>("f:moved_by_curve", -1).first;
   Seam_curve_result result = smooth_seam_curves(mesh, patch, kept, m.seams, m.seam_vertices, options, &moved_by);
+  // The darts as straight lines; each piece's darts, while they stay so.
+  auto old_dart = mesh.add_property_map<Edge_index, std::size_t>("e:dart_before_lines", no_dart).first;
+  auto new_dart = mesh.add_property_map<Edge_index, std::size_t>("e:dart_line", no_dart).first;
+  std::vector<std::set<std::size_t>> straight_darts(pieces.size());
+  if (options.straight_darts) {
+    Dart_line_options dart_options;
+    dart_options.snap_fraction = options.snap_fraction;
+    const std::size_t faces_before = mesh.number_of_faces();
+    const Dart_line_result darts =
+        straighten_darts(mesh, patch, kept, m.seams, m.seam_vertices, old_dart, new_dart, dart_options);
+    result.added_faces += mesh.number_of_faces() - faces_before;
+    result.darts = darts.darts;
+    result.straight_darts = darts.straightened;
+    result.added_vertices += darts.added_vertices;
+    for (Edge_index e : mesh.edges())
+      if (new_dart[e] != no_dart) straight_darts[patch[mesh.face(mesh.halfedge(e))]].insert(new_dart[e]);
+  }
 
   // Every piece flattened on the refined mesh from its old layout carried over; a piece that
   // fails, and its neighbours where they took or gave faces, back to the old outline, until
@@ -358,6 +375,8 @@ PLUSHSEG_DECL Seam_curve_result smooth_piece_seams(Prepared_mesh& prepared, Stru
       faces[patch[f]].push_back(f);
       if (patch[f] != original[f]) changed[patch[f]] = changed[original[f]] = 1;
     }
+    for (std::size_t p = 0; p < pieces.size(); ++p)
+      if (!straight_darts[p].empty()) changed[p] = 1;
     std::vector<std::size_t> todo;
     for (std::size_t p = 0; p < pieces.size(); ++p)
       if (retest[p]) todo.push_back(p);
@@ -425,7 +444,16 @@ PLUSHSEG_DECL Seam_curve_result smooth_piece_seams(Prepared_mesh& prepared, Stru
         for (std::size_t q : {patch[f], original[f]})
           if (failed[q]) moved_area[q][moved_by[f]] += internal::face_area(mesh, f);
     std::set<int> undone;
+    bool any = false;
     for (std::size_t q = 0; q < pieces.size(); ++q) {
+      if (failed[q] && !straight_darts[q].empty()) {  // its darts first: they cost no neighbour
+        for (std::size_t k : straight_darts[q]) restore_dart(mesh, kept, old_dart, new_dart, k);
+        result.restored_darts += straight_darts[q].size();
+        straight_darts[q].clear();
+        retest[q] = 1;
+        any = true;
+        continue;
+      }
       if (!failed[q] || moved_area[q].empty()) continue;
       restored[q] = 1;
       undone.insert(std::max_element(moved_area[q].begin(), moved_area[q].end(),
@@ -433,7 +461,6 @@ PLUSHSEG_DECL Seam_curve_result smooth_piece_seams(Prepared_mesh& prepared, Stru
                         ->first);
     }
     result.undone_curves += undone.size();
-    bool any = false;
     for (Face_index f : mesh.faces())
       if (patch[f] != original[f] && (undone.count(moved_by[f]) || moved_by[f] < 0)) {
         retest[patch[f]] = retest[original[f]] = 1;
@@ -449,6 +476,8 @@ PLUSHSEG_DECL Seam_curve_result smooth_piece_seams(Prepared_mesh& prepared, Stru
   mesh.remove_property_map(original);
   mesh.remove_property_map(before);
   mesh.remove_property_map(moved_by);
+  mesh.remove_property_map(old_dart);
+  mesh.remove_property_map(new_dart);
   timer.lap("seam curves");
   return result;
 }
