@@ -363,6 +363,11 @@ TEST(Tool, SmoothSeamCurvesRefineTheMeshAndTheOutputsFollow) {
   const std::size_t added_vertices = curves["added_vertices"], added_faces = curves["added_faces"];
   EXPECT_GT(curves["smoothed"].get<std::size_t>(), 0u);
   EXPECT_GT(added_vertices, 0u);
+  // Darts drawn straight (and the points and faces they added counted with the curves'); a
+  // dart is given back only after it was drawn straight.
+  EXPECT_GT(curves["darts"].get<std::size_t>(), 0u);
+  EXPECT_GT(curves["straight_darts"].get<std::size_t>(), 0u);
+  EXPECT_LE(curves["darts_given_back"].get<std::size_t>(), curves["straight_darts"].get<std::size_t>());
   EXPECT_TRUE(report["final_flattening"]["checks"]["passed"].get<bool>());
   EXPECT_LE(report["pieces"]["worst_delta"].get<double>(), 0.05);
   // patterns.obj: the input's vertices first, in input order, then the ones the curves added.

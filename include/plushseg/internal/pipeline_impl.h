@@ -344,6 +344,7 @@ PLUSHSEG_DECL Seam_curve_result smooth_piece_seams(Prepared_mesh& prepared, Stru
   if (options.straight_darts) {
     Dart_line_options dart_options;
     dart_options.snap_fraction = options.snap_fraction;
+    dart_options.pinned_angle_defect = options.pinned_angle_defect;
     const std::size_t faces_before = mesh.number_of_faces();
     const Dart_line_result darts =
         straighten_darts(mesh, patch, kept, m.seams, m.seam_vertices, old_dart, new_dart, dart_options);
