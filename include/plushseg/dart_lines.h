@@ -73,12 +73,7 @@ Dart_course walk_dart_line(const Surface_mesh& mesh, FacePieceMap piece, Seam_ed
   const std::size_t p = piece[mesh.face(dart.front())];
   std::vector<char> on_dart_edge(mesh.number_of_edges() + mesh.number_of_removed_edges(), 0);
   std::vector<char> on_dart_vertex(mesh.number_of_vertices() + mesh.number_of_removed_vertices(), 0);
-  auto face_normal = [&](Face_index f) {
-    const Halfedge_index g = mesh.halfedge(f);
-    const Point_3 &a = mesh.point(mesh.source(g)), &b = mesh.point(mesh.target(g)),
-                  &c = mesh.point(mesh.target(mesh.next(g)));
-    return CGAL::cross_product(b - a, c - a);
-  };
+  auto face_normal = [&](Face_index f) { return triangle_normal(mesh, mesh.halfedge(f)); };
   Vector_3 normal(0, 0, 0);
   for (Halfedge_index h : dart) {
     on_dart_edge[mesh.edge(h)] = 1;
@@ -220,15 +215,16 @@ bool straighten_dart_part(Surface_mesh& mesh, FacePieceMap piece, KeptEdgeMap ke
   const Dart_course course = walk_dart_line(mesh, piece, seams, seam_vertices, part, options);
   if (course.stops.size() < 2) return false;
   for (Halfedge_index h : part) old_dart[mesh.edge(h)] = k;
-  std::vector<Vertex_index> stops;
-  for (const auto& stop : course.stops) stops.push_back(stop.vertex);
-  for (std::size_t c = 0; c < course.crossings.size(); ++c) {
-    const auto [h, t] = course.crossings[c];
+  std::vector<Vertex_index> stops;  // a crossing becomes the vertex that splits its edge
+  for (const auto& stop : course.stops) {
+    if (stop.vertex != Surface_mesh::null_vertex()) {
+      stops.push_back(stop.vertex);
+      continue;
+    }
+    const auto [h, t] = course.crossings[stop.crossing];
     const Edge_index e = mesh.edge(h);
-    const Vertex_index x = split_edge_at(mesh, e, mesh.halfedge(e) == h ? t : 1 - t, maps);
+    stops.push_back(split_edge_at(mesh, e, mesh.halfedge(e) == h ? t : 1 - t, maps));
     ++added_vertices;
-    for (std::size_t i = 0; i < course.stops.size(); ++i)
-      if (course.stops[i].vertex == Surface_mesh::null_vertex() && course.stops[i].crossing == c) stops[i] = x;
   }
   std::vector<char> on_course(mesh.number_of_vertices() + mesh.number_of_removed_vertices(), 0);
   for (Vertex_index v : stops) on_course[v] = 1;
@@ -276,9 +272,10 @@ Dart_line_result straighten_darts(Surface_mesh& mesh, FacePieceMap piece, KeptEd
   if (!(options.snap_fraction >= 0 && options.snap_fraction < 0.5))
     throw Invalid_argument("straighten_darts: snap_fraction must be in [0, 0.5)");
   Dart_line_result result;
+  const internal::Element_maps maps(mesh);
+  // Made after `maps`, which therefore leave it alone: the darts' parts are cut before any split.
   auto angle_defect = mesh.add_property_map<Vertex_index, double>("v:angle_defect_before_dart_lines", 0.0).first;
   compute_angle_defect(mesh, angle_defect);
-  const internal::Element_maps maps(mesh);
   const std::vector<std::size_t> valence = seam_valence(mesh, seams);
   std::vector<std::vector<Halfedge_index>> darts;
   for (const auto& segment : extract_seam_segments(mesh, seams)) {

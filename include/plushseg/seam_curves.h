@@ -156,26 +156,24 @@ class Element_maps {
   std::vector<Surface_mesh::Property_map<Edge_index, std::size_t>> edge_size_;
 };
 
+// The face of halfedge g: its normal, as long as twice its area.
+inline Vector_3 triangle_normal(const Surface_mesh& mesh, Halfedge_index g) {
+  const Point_3& a = mesh.point(mesh.source(g));
+  const Point_3& b = mesh.point(mesh.target(g));
+  const Point_3& c = mesh.point(mesh.target(mesh.next(g)));
+  return CGAL::cross_product(b - a, c - a);
+}
+
 inline double dihedral_angle(const Surface_mesh& mesh, Halfedge_index h) {
   if (mesh.is_border(mesh.edge(h))) return 0;
-  auto normal = [&](Halfedge_index g) {
-    const Point_3& a = mesh.point(mesh.source(g));
-    const Point_3& b = mesh.point(mesh.target(g));
-    const Point_3& c = mesh.point(mesh.target(mesh.next(g)));
-    return CGAL::cross_product(b - a, c - a);
-  };
-  const Vector_3 n1 = normal(h), n2 = normal(mesh.opposite(h));
+  const Vector_3 n1 = triangle_normal(mesh, h), n2 = triangle_normal(mesh, mesh.opposite(h));
   const double l = std::sqrt(n1.squared_length() * n2.squared_length());
   if (!(l > 0)) return 0;
   return std::acos(std::clamp(n1 * n2 / l, -1.0, 1.0));
 }
 
 inline double face_area(const Surface_mesh& mesh, Face_index f) {
-  const Halfedge_index h = mesh.halfedge(f);
-  const Point_3& a = mesh.point(mesh.source(h));
-  const Point_3& b = mesh.point(mesh.target(h));
-  const Point_3& c = mesh.point(mesh.target(mesh.next(h)));
-  return std::sqrt(CGAL::cross_product(b - a, c - a).squared_length()) / 2;
+  return std::sqrt(triangle_normal(mesh, mesh.halfedge(f)).squared_length()) / 2;
 }
 
 // The smallest angle of triangle (a, b, c), for choosing a quad's diagonal.
