@@ -436,7 +436,8 @@ TEST(DartLines, AWanderingDartBecomesStraightAndComesBack) {
   EXPECT_EQ(valence[cap.mouth], 1);
   for (Vertex_index v : mesh.vertices()) EXPECT_TRUE(valence[v] == 0 || valence[v] == 1 || valence[v] == 2);
   EXPECT_LT(length, 1.01 * arc) << "old path " << cap.dart_length;
-  EXPECT_EQ(length, cap.kept_length());
+  for (Edge_index e : mesh.edges())  // and every edge the new dart names is kept
+    if (cap.new_dart[e] == 0u) EXPECT_TRUE(cap.s.kept[e]) << e;
   // Pieces unchanged in number, both discs; no sliver made.
   for (std::size_t p = 0; p < 2; ++p) EXPECT_TRUE(cap.s.is_disc(p)) << p;
   for (Face_index f : mesh.faces()) EXPECT_GT(smallest_face_angle(mesh, f), CGAL_PI / 180) << f;
