@@ -747,7 +747,11 @@ TEST(PieceSplitting, TheElephantsPiecesGetCompactAndStayValid) {
     if (hard[e]) hard_edges.push_back(e);
   const Pattern_check before = check_patterns(mesh, seams, seam_vertices, pieces);
   const std::size_t count = pieces.size();
-  const Piece_splitting_result r = split_branching_pieces(prepared, structural, pieces, options);
+  // The neck gain of before 0.004 became the default: the final flattening below meets, on
+  // these pieces, the scraps it must leave alone that it is checked on.
+  Piece_splitting_options splitting;
+  splitting.min_gain = 0.005;
+  const Piece_splitting_result r = split_branching_pieces(prepared, structural, pieces, options, splitting);
   EXPECT_GT(r.tried, 0u);
   EXPECT_GT(r.split + r.exchanged, 0u);
   EXPECT_EQ(pieces.size(), count + r.split);

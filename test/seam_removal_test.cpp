@@ -812,40 +812,50 @@ TEST(SeamRemoval, AScrapMeetingItsNeighbourTwiceMergesAcrossOneRun) {
   EXPECT_EQ(inside, 6u);
 }
 
-// A cone (radius 1, height 2, 6 rings of 16 sectors) and its base. The scrap is half the fan
-// round the apex; the rest of the side, cut from the fan to the rim along one generator, is
-// its only neighbour. Merged, the apex, a cone point, lies inside and the side fails; a dart
-// from the apex to the cut makes it the cone unrolled, which passes.
+// A cone (radius 1, height 2, `rings` rings of 16 sectors) and its base, in three pieces: 0,
+// half of the top `fan_rings` rings round the apex; 1, the rest of the side, cut from piece 0
+// to the rim along one generator; 2, the base. Merged, 0 and 1 put the
+// apex, a cone point, inside, and the side fails; a dart from the apex to the cut makes it the
+// cone unrolled, a sector of 161°, which passes.
+constexpr int cone_sectors = 16;
+constexpr double cone_height = 2;
+void build_cut_cone(Labelled_pieces& cone, int rings, int fan_rings) {
+  const Vertex_index apex = cone.mesh.add_vertex(Point_3(0, 0, cone_height));
+  std::vector<std::vector<Vertex_index>> ring(rings + 1);
+  for (int r = 1; r <= rings; ++r)
+    for (int i = 0; i < cone_sectors; ++i) {
+      const double t = double(r) / rings, angle = 2 * M_PI * i / cone_sectors;
+      ring[r].push_back(cone.mesh.add_vertex(Point_3(t * std::cos(angle), t * std::sin(angle), cone_height * (1 - t))));
+    }
+  const Vertex_index centre = cone.mesh.add_vertex(Point_3(0, 0, 0));
+  auto face = [&](Vertex_index a, Vertex_index b, Vertex_index c, int label) {
+    ASSERT_NE(cone.mesh.add_face(a, b, c), Surface_mesh::null_face());
+    cone.label.push_back(label);
+  };
+  for (int i = 0; i < cone_sectors; ++i) {
+    const int next = (i + 1) % cone_sectors;
+    const int fan = i < cone_sectors / 2 ? 0 : 1;
+    face(apex, ring[1][i], ring[1][next], fan);
+    for (int r = 1; r < rings; ++r) {
+      face(ring[r][i], ring[r + 1][i], ring[r + 1][next], r < fan_rings ? fan : 1);
+      face(ring[r][i], ring[r + 1][next], ring[r][next], r < fan_rings ? fan : 1);
+    }
+    face(centre, ring[rings][next], ring[rings][i], 2);
+  }
+  std::vector<Edge_index> generator;  // from piece 0 to the rim, at angle 0
+  for (int r = fan_rings; r < rings; ++r)
+    generator.push_back(cone.mesh.edge(cone.mesh.halfedge(ring[r][0], ring[r + 1][0])));
+  cone.cut(3, generator);
+}
+
+// The scrap is half the fan round the apex; the rest of the side is its only neighbour.
 TEST(SeamRemoval, AScrapOnAConePointIsAbsorbedWithADart) {
+  const int sectors = cone_sectors;
+  const double height = cone_height;
   for (const std::size_t darts : {2, 0}) {
     SCOPED_TRACE(darts);
     Labelled_pieces cone;
-    const int rings = 6, sectors = 16;
-    const double height = 2;
-    const Vertex_index apex = cone.mesh.add_vertex(Point_3(0, 0, height));
-    std::vector<std::vector<Vertex_index>> ring(rings + 1);
-    for (int r = 1; r <= rings; ++r)
-      for (int i = 0; i < sectors; ++i) {
-        const double t = double(r) / rings, angle = 2 * M_PI * i / sectors;
-        ring[r].push_back(cone.mesh.add_vertex(Point_3(t * std::cos(angle), t * std::sin(angle), height * (1 - t))));
-      }
-    const Vertex_index centre = cone.mesh.add_vertex(Point_3(0, 0, 0));
-    auto face = [&](Vertex_index a, Vertex_index b, Vertex_index c, int label) {
-      ASSERT_NE(cone.mesh.add_face(a, b, c), Surface_mesh::null_face());
-      cone.label.push_back(label);
-    };
-    for (int i = 0; i < sectors; ++i) {
-      const int next = (i + 1) % sectors;
-      face(apex, ring[1][i], ring[1][next], i < sectors / 2 ? 0 : 1);
-      for (int r = 1; r < rings; ++r) {
-        face(ring[r][i], ring[r + 1][i], ring[r + 1][next], 1);
-        face(ring[r][i], ring[r + 1][next], ring[r][next], 1);
-      }
-      face(centre, ring[rings][next], ring[rings][i], 2);
-    }
-    std::vector<Edge_index> generator;  // from the fan to the rim, at angle 0
-    for (int r = 1; r < rings; ++r) generator.push_back(cone.mesh.edge(cone.mesh.halfedge(ring[r][0], ring[r + 1][0])));
-    cone.cut(3, generator);
+    build_cut_cone(cone, 6, 1);
     const auto hard = cone.mesh.add_property_map<Edge_index, bool>("e:hard_seam", false).first;
     const auto weights = cone.mesh.add_property_map<Edge_index, double>("e:weight", 1.0).first;
     Seam_removal_options options;
@@ -871,6 +881,44 @@ TEST(SeamRemoval, AScrapOnAConePointIsAbsorbedWithADart) {
         length += std::sqrt(CGAL::squared_distance(cone.mesh.point(cone.mesh.vertex(e, 0)),
                                                    cone.mesh.point(cone.mesh.vertex(e, 1))));
     EXPECT_NEAR(length, 2 * sectors * std::sin(M_PI / sectors) + std::sqrt(1 + height * height), 1e-9);
+  }
+}
+
+// Two pieces of the cone's side whose union fails (the apex inside) merge with a dart from the
+// apex along the generator where the side is cut: one piece, the cone unrolled. Without merge
+// darts, or with a margin the union's failure is over, the three pieces stay.
+TEST(SeamRemoval, TwoPiecesWhoseUnionFailsMergeWithADart) {
+  for (const auto& [darts, margin] : {std::pair<std::size_t, double>{2, 1e3}, {0, 1e3}, {2, 0.0}}) {
+    SCOPED_TRACE(testing::Message() << darts << " darts, margin " << margin);
+    Labelled_pieces cone;
+    build_cut_cone(cone, 6, 3);  // piece 0 is about 9 % of the surface: no scrap
+    const auto hard = cone.mesh.add_property_map<Edge_index, bool>("e:hard_seam", false).first;
+    const auto weights = cone.mesh.add_property_map<Edge_index, double>("e:weight", 1.0).first;
+    Seam_removal_options options;
+    options.merge_darts = darts;
+    options.merge_dart_margin = margin;
+    options.scrap_darts = 0;
+    const Arap_tester tester;  // the state holds it by reference
+    Removal_state<Arap_tester> state(cone.mesh, cone.seams, cone.seam_vertices, hard, weights, cone.pieces, tester,
+                                     options);
+    EXPECT_FALSE(state.evaluate(cone.shared(0, 1), 0, 1, true).passes);
+    Seam_removal_result result;
+    Compact_first_removal{}(state, Mean_unnaturalness{}, options, result);
+    const bool merged = darts > 0 && margin > 0;
+    EXPECT_EQ(result.darted_merges, merged ? 1u : 0u);
+    const std::vector<Flattened_patch> pieces = state.take_pieces();
+    ASSERT_EQ(pieces.size(), merged ? 2u : 3u);
+    for (const Flattened_patch& p : pieces) EXPECT_TRUE(cone.laid_out_within(p, options.test));
+    // The seams: the rim, and the generator (from the apex where merged, else from ring 3)
+    // with the seam between pieces 0 and 1.
+    double length = 0;
+    for (Edge_index e : cone.mesh.edges())
+      if (cone.seams[e])
+        length += std::sqrt(CGAL::squared_distance(cone.mesh.point(cone.mesh.vertex(e, 0)),
+                                                   cone.mesh.point(cone.mesh.vertex(e, 1))));
+    const double rim = 2 * cone_sectors * std::sin(M_PI / cone_sectors), slant = std::sqrt(1 + cone_height * cone_height);
+    if (merged) EXPECT_NEAR(length, rim + slant, 1e-9);
+    else EXPECT_GT(length, rim + slant);
   }
 }
 

@@ -117,6 +117,21 @@ struct Seam_removal_options {
   /// before recut_scraps, as it leaves one piece fewer. Measured with the whole pipeline
   /// (pieces, triceratops / dino / cow): 0 darts 73 / 89 / 71, 1: 76 / 89 / 69, 2: 68 / 84 / 66.
   std::size_t scrap_darts = 2;
+  /// A merge of two pieces (compact and smallest strategies) that fails may still pass with
+  /// darts: the union slit from its outline into the cone points the merge put inside it
+  /// (internal::dart_patch()), up to this many darts (0: none), where the darted piece's shape
+  /// passes as a merge's must (shape budget, floor). Tried at the merge's turn, only where the
+  /// union fails by at most `merge_dart_margin` × h (two darts seldom relieve more). It leaves
+  /// fewer pieces at a higher outline ratio. Measured with the whole pipeline on the nine toys
+  /// (pieces, scraps, mean solidity, mean outline ratio, seam length / √area), neck gain 0.005
+  /// (Piece_splitting_options::min_gain): none 583, 64, 0.800, 1.228, 22.08; 2 darts within
+  /// 2 h 538, 54, 0.800, 1.249, 21.56 (dino 75 → 66 pieces, its scraps 23 → 12). With the
+  /// neck gain at 0.003, 2 darts within 1.5 h: 594, 49, 0.816, 1.214, 22.01, against 624, 63,
+  /// 0.814, 1.212, 22.40 without. Off by default: with it, the counts of tests and of merges
+  /// refused as containing a failure (not the pieces) came out differently on one and two
+  /// threads in a quarter of the runs on cow, which is not yet understood.
+  std::size_t merge_darts = 0;
+  double merge_dart_margin = 1.5;
   /// A scrap that no neighbour can absorb as it is may be shared out among its neighbours,
   /// each face to the nearest (Removal_state::dissolve()), where each grown neighbour passes.
   /// Tried first of the three. Measured so (without darts): 78 / 91 / 72 pieces without, 73 /
@@ -161,6 +176,7 @@ struct Seam_removal_result {
   std::size_t absorbed_small = 0;    ///< scraps merged into a neighbour at the end
   std::size_t recut_small = 0;       ///< scraps cut anew with a neighbour (recut_scraps)
   std::size_t darted_small = 0;      ///< scraps absorbed with darts (scrap_darts)
+  std::size_t darted_merges = 0;     ///< merges that passed with darts (merge_darts)
   std::size_t dissolved_small = 0;   ///< scraps shared out among neighbours (dissolve_scraps)
   std::size_t reshaped_pairs = 0;    ///< neighbours divided anew for shape (reshape_rounds)
   std::string strategy;
@@ -194,9 +210,13 @@ struct Removal_evaluation {
   double defect_change = 0;  ///< what the merge adds to the pieces' total shape defect
   std::vector<Edge_index> darts;  ///< sorted: seams the merge adds (evaluate_with_darts())
   std::size_t dart_tests = 0;     ///< flattenings evaluate_with_darts() ran
+  bool with_darts = false;        ///< made by evaluate_with_darts()
   /// With a cold retry that failed: its result, from which darts and recuts start
   /// (evaluate_with_darts(), recut()).
   Developability_result cold_failure;
+  /// Without a cold retry, when asked for (evaluate_in_versions(), `keep_failure`): the failed
+  /// test's result, from which merge darts start.
+  Developability_result failure;
   Flattened_patch piece;  // filled when it passes
 };
 
@@ -301,6 +321,28 @@ class Removal_state {
     return out;
   }
 
+  /// What the shape of a merge of a and b is held to, read from the state (under the lock):
+  /// a piece whose shape is not acceptable (an arm, a hook) is refused unless it is no worse
+  /// than the larger of the two or absorbs a scrap (which absorb_small_pieces() would merge
+  /// anyway, at more cost).
+  struct Shape_rule {
+    double larger_quality = 0;
+    bool absorbs_scrap = false;
+  };
+  Shape_rule shape_rule(int a, int b) const {
+    const int larger = a == b || pieces_[a].area >= pieces_[b].area ? a : b;
+    const int smaller = larger == a ? b : a;
+    return {shape_policy_.quality(shape_[larger]),
+            a != b && (pieces_[smaller].faces.size() < options_.small_piece_faces ||
+                       pieces_[smaller].area < options_.small_piece_area * total_area_)};
+  }
+  /// Whether a merged piece of `shape`, which adds `change` to the pieces' total shape defect,
+  /// is refused for shape: over `allowed`, or not acceptable as `rule` says.
+  bool refuses_shape(const Shape_rule& rule, const Piece_shape& shape, double change, double allowed) const {
+    return change > allowed || (!rule.absorbs_scrap && !shape_policy_.acceptable(shape) &&
+                                shape_policy_.quality(shape) < rule.larger_quality - 0.01);
+  }
+
   // The piece formed by removing `edges` (all between pieces a and b, or inside a if a == b).
   /// `cold_retry`: when the warm-started test fails, test once more from the tester's own
   /// start (it sometimes lands in a better layout; worth it where few merges remain); such a
@@ -310,10 +352,10 @@ class Removal_state {
   }
   /// evaluate(), for an evaluation started ahead of its turn: if a or b is no longer in the
   /// version given (`versions`: a's, then b's), nothing is evaluated and the result is
-  /// `outdated`.
+  /// `outdated`. `keep_failure`: a failed test's result stays in the evaluation's `failure`.
   Removal_evaluation evaluate_in_versions(std::vector<Edge_index> edges, int a, int b,
                                           const std::pair<std::size_t, std::size_t>* versions,
-                                          bool cold_retry = false) const {
+                                          bool cold_retry = false, bool keep_failure = false) const {
     Removal_evaluation ev;
     std::sort(edges.begin(), edges.end());
     // What is read from the state, under the lock; the flattening after it reads none.
@@ -353,17 +395,9 @@ class Removal_state {
     const double budget = options_.shape_budget * total_area_;
     const double defect_before = defect(a) + (a != b ? defect(b) : 0.0);
     auto defect_after = [&](const Piece_shape& shape) { return area * (1 - shape_policy_.quality(shape)); };
-    // No merge may make a piece whose shape is not acceptable (an arm, a hook), unless it is no
-    // worse than the larger of the two, or absorbs a scrap (which absorb_small_pieces() would
-    // merge anyway, at more cost).
-    const int larger = a == b || pieces_[a].area >= pieces_[b].area ? a : b;
-    const int smaller = larger == a ? b : a;
-    const double larger_quality = shape_policy_.quality(shape_[larger]);
-    const bool absorbs_scrap = a != b && (pieces_[smaller].faces.size() < options_.small_piece_faces ||
-                                          pieces_[smaller].area < options_.small_piece_area * total_area_);
+    const Shape_rule rule = shape_rule(a, b);
     auto shape_refused = [&](const Piece_shape& shape, double change, double allowed) {
-      return change > allowed || (!absorbs_scrap && !shape_policy_.acceptable(shape) &&
-                                  shape_policy_.quality(shape) < larger_quality - 0.01);
+      return refuses_shape(rule, shape, change, allowed);
     };
     if constexpr (supports_warm_start<Tester>::value) {
       std::vector<Eigen::Vector2d> start = warm_start(view, a, b);
@@ -389,6 +423,7 @@ class Removal_state {
     ev.passes = r.passes;
     if (!r.passes) {
       if (cold_retry) ev.cold_failure = std::move(r);
+      else if (keep_failure) ev.failure = std::move(r);
       return ev;
     }
     ev.shape = shape_policy_(view, r.uv);
@@ -404,16 +439,20 @@ class Removal_state {
 
   /// The pieces a and b (a ≠ b) merged across `edges` where their union fails the test, with
   /// darts (internal::dart_patch(), up to `local.max_darts`): slits from the outline into the
-  /// cone points the merge put inside. Passes when the union with its darts passes; the shape
-  /// budget is not weighed (it is for scraps, which are worse left on the sheet). The darts come
-  /// in the evaluation's `darts`. `whole`, when it is the union's failed test from a cold
-  /// start (Removal_evaluation::cold_failure), spares that test. Thread-safe as evaluate() is,
-  /// but holds the shared lock throughout.
+  /// cone points the merge put inside. Passes when the union with its darts passes and, with
+  /// `weigh_shape`, its shape passes as a merge's must (refuses_shape(), the shape budget; for
+  /// scraps, which are worse left on the sheet, it is not weighed). The darts come in the
+  /// evaluation's `darts`. `whole`, when it is the union's failed test (Removal_evaluation::
+  /// cold_failure or failure), spares that test. Thread-safe as evaluate() is, but holds the
+  /// shared lock throughout.
   Removal_evaluation evaluate_with_darts(std::vector<Edge_index> edges, int a, int b, const Local_seam_options& local,
-                                         Developability_result whole = {}) const {
+                                         Developability_result whole = {}, bool weigh_shape = false) const {
     Removal_evaluation ev;
+    ev.with_darts = true;
     std::sort(edges.begin(), edges.end());
     std::shared_lock<std::shared_mutex> lock(mutex_);
+    ev.failures_known = failures_.size();
+    ev.applied_before = applied_;
     ev.version_a = version_[a];
     ev.version_b = version_[b];
     std::vector<Face_index> faces = faces_of(a, b);
@@ -438,6 +477,11 @@ class Removal_state {
     ev.delta = split.passed.front().delta;
     ev.shape = shape_policy_(darted, split.passed.front().uv);
     ev.defect_change = defect_change(a, b, ev.shape);
+    if (weigh_shape && refuses_shape(shape_rule(a, b), ev.shape, ev.defect_change, options_.shape_budget * total_area_)) {
+      ev.passes = false;
+      ev.shape_refused = true;
+      return ev;
+    }
     ev.darts = std::move(split.cut);
     ev.piece = std::move(split.passed.front());
     return ev;
@@ -1463,28 +1507,51 @@ void merge_in_sweeps(State& state, const Importance& importance, const Seam_remo
   using Key = std::tuple<int, std::size_t, int, std::size_t>;
   std::set<Key> tried;  // merges that failed, in those versions
   // An attempt is "all shared seams", then, if that fails (not by the bound), "the longest
-  // shared seam" alone: one evaluation or two, in that order.
+  // shared seam" alone: one evaluation or two, in that order. Where both fail and the union
+  // failed by little, all shared seams with darts (Seam_removal_options::merge_darts), at
+  // the attempt's turn (merge_with_darts()).
   using Outcome = std::vector<Removal_evaluation>;
+  Local_seam_options darting;
+  darting.test = options.test;
+  darting.threads = 1;
+  darting.max_darts = options.merge_darts;
   // `versions`: those of a and b when an evaluation ahead was launched (null at its turn).
-  auto evaluate_steps = [&state](const std::vector<Edge_index>& all, const std::vector<Edge_index>& longest,
-                                 int a, int b, const std::pair<std::size_t, std::size_t>* versions) {
-    Outcome steps{state.evaluate_in_versions(all, a, b, versions)};
+  const bool darts = options.merge_darts > 0;
+  auto evaluate_steps = [&state, darts](const std::vector<Edge_index>& all, const std::vector<Edge_index>& longest,
+                                        int a, int b, const std::pair<std::size_t, std::size_t>* versions) {
+    Outcome steps{state.evaluate_in_versions(all, a, b, versions, false, darts)};
     const Removal_evaluation& first = steps.front();
     if (!first.outdated && !first.passes && !first.early_reject && longest.size() < all.size())
       steps.push_back(state.evaluate_in_versions(longest, a, b, versions));
     return steps;
   };
+  // The union with darts, where `steps` failed and the union failed by little: δ, or the bound
+  // that rejected it unflattened (darts lengthen the outline the bound is taken from), within
+  // the margin. Evaluated at the attempt's turn, on the state as it is then.
+  auto merge_with_darts = [&state, &options, &darting, darts](Outcome& steps, const std::vector<Edge_index>& all,
+                                                              int a, int b) {
+    Removal_evaluation& first = steps.front();
+    if (!darts || first.outdated || first.contains_failure || first.shape_refused || steps.back().passes ||
+        !(first.delta <= options.merge_dart_margin * options.test.threshold))
+      return false;
+    Developability_result failure = std::move(first.failure);
+    steps.push_back(state.evaluate_with_darts(all, a, b, darting, std::move(failure), true));
+    return true;
+  };
   auto pieces_of = [](const Attempt& t) {
     return std::pair(std::min(t.p, t.n->piece), std::max(t.p, t.n->piece));
   };
-  auto edges_of = [](const Attempt& t, std::size_t step) { return step == 0 ? &t.n->all : &t.n->longest; };
+  // The seams step k of an attempt removes.
+  auto edges_of = [](const Attempt& t, const Outcome& steps, std::size_t k) {
+    return k == 0 || steps[k].with_darts ? &t.n->all : &t.n->longest;
+  };
   // Evaluated ahead of its turn, an attempt may have missed a merge or a failure learnt
   // since: then it is evaluated again at its turn, so that every decision and count is the
   // serial one.
   auto still_valid = [&](const Outcome& steps, const Attempt& t) {
     const auto [a, b] = pieces_of(t);
     for (std::size_t k = 0; k < steps.size(); ++k)
-      if (!state.still_valid(steps[k], *edges_of(t, k), a, b)) return false;
+      if (!state.still_valid(steps[k], *edges_of(t, steps, k), a, b)) return false;
     return true;
   };
   using Job = Speculative_job<Outcome>;
@@ -1560,14 +1627,22 @@ void merge_in_sweeps(State& state, const Importance& importance, const Seam_remo
         ahead.erase(key_of(t));
         const auto [a, b] = pieces_of(t);
         if (!still_valid(steps, t)) steps = evaluate_steps(t.n->all, t.n->longest, a, b, nullptr);
-        for (std::size_t k = 0; k < steps.size(); ++k)
-          decide_evaluation(state, *edges_of(t, k), a, b, steps[k], result);
+        merge_with_darts(steps, t.n->all, a, b);
+        for (std::size_t k = 0; k < steps.size(); ++k) {
+          if (steps[k].with_darts) {  // not learnt from: the union without them was
+            result.tests += steps[k].dart_tests;
+            if (steps[k].shape_refused) ++result.refused_for_shape;
+            continue;
+          }
+          decide_evaluation(state, *edges_of(t, steps, k), a, b, steps[k], result);
+        }
         Removal_evaluation& last = steps.back();
         if (!last.passes) {
           tried.insert(key_of(t));
           continue;
         }
-        state.apply(*edges_of(t, steps.size() - 1), a, b, std::move(last));
+        if (last.with_darts) ++result.darted_merges;
+        state.apply(*edges_of(t, steps, steps.size() - 1), a, b, std::move(last));
         ++result.removed_segments;
         merged = true;
         changed.insert(t.p);

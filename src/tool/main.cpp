@@ -143,6 +143,10 @@ void add_options(CLI::App& app, Command_line& cl) {
                  "Darts with which a scrap no neighbour takes as it is may still be absorbed, "
                  "before it is cut anew with one (0: none)")
       ->capture_default_str();
+  app.add_option("--merge-darts", cl.removal.removal.merge_darts,
+                 "Darts with which two pieces whose union fails by little may still merge, "
+                 "where the darted piece's shape passes (0: none)")
+      ->capture_default_str();
   app.add_option("--split-necks", cl.split_necks,
                  "After seam removal, cut a branching piece at its neck where both parts keep "
                  "its layout and the shapes gain, the part cut off given to a neighbour where "

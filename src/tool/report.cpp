@@ -131,6 +131,7 @@ Json seam_removal_json(const Seam_removal_result& r, std::size_t pieces_before,
   j["recut_small_pieces"] = r.recut_small;
   j["darted_small_pieces"] = r.darted_small;
   j["dissolved_small_pieces"] = r.dissolved_small;
+  j["darted_merges"] = r.darted_merges;
   j["reshaped_pairs"] = r.reshaped_pairs;
   j["tests"] = r.tests;
   j["rejected_by_bound"] = r.rejected_early;
