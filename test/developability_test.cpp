@@ -674,12 +674,12 @@ struct After_removal {
   std::vector<Flattened_patch> pieces;
 };
 
-After_removal through_seam_removal(const char* mesh_file) {
+After_removal through_seam_removal(const char* mesh_file, const Seam_removal_pipeline_options& removal = {}) {
   After_removal r{load_mesh(test::data_path(mesh_file)), {}, {}};
   r.structural = generate_structural_seams(r.prepared);
   const Developable_patch_options options;
   Local_seam_result developable = generate_developable_patches(r.prepared, r.structural, options);
-  r.pieces = remove_unneeded_seams(r.prepared, r.structural, std::move(developable), options).pieces;
+  r.pieces = remove_unneeded_seams(r.prepared, r.structural, std::move(developable), options, removal).pieces;
   return r;
 }
 
@@ -732,7 +732,12 @@ TEST(SeamStraightening, SameForAnyThreadCount) {
 // The elephant's pieces after removal and straightening, cut at their necks and finished:
 // more compact pieces, still a partition of discs that pass h with seams whose sides agree.
 TEST(PieceSplitting, TheElephantsPiecesGetCompactAndStayValid) {
-  After_removal elephant = through_seam_removal("elephant.off");
+  // Seam removal and neck splitting as they were (no merges with darts, neck gain 0.005): on
+  // these pieces the final flattening below meets the scraps it must leave alone, which it is
+  // checked on.
+  Seam_removal_pipeline_options removal;
+  removal.removal.merge_darts = 0;
+  After_removal elephant = through_seam_removal("elephant.off", removal);
   Prepared_mesh& prepared = elephant.prepared;
   Structural_seams& structural = elephant.structural;
   std::vector<Flattened_patch>& pieces = elephant.pieces;
@@ -747,8 +752,6 @@ TEST(PieceSplitting, TheElephantsPiecesGetCompactAndStayValid) {
     if (hard[e]) hard_edges.push_back(e);
   const Pattern_check before = check_patterns(mesh, seams, seam_vertices, pieces);
   const std::size_t count = pieces.size();
-  // The neck gain of before 0.004 became the default: the final flattening below meets, on
-  // these pieces, the scraps it must leave alone that it is checked on.
   Piece_splitting_options splitting;
   splitting.min_gain = 0.005;
   const Piece_splitting_result r = split_branching_pieces(prepared, structural, pieces, options, splitting);

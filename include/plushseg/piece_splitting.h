@@ -53,10 +53,11 @@ struct Piece_splitting_options {
   /// whole pipeline over nine toys (bear, cat, cow, dino, elephant, scorpion, spot, stuffedtoy,
   /// triceratops), pieces / mean solidity: no splitting 620 / 0.762; 0.004 667 / 0.785 (but
   /// stuffedtoy 64 → 72 pieces); 0.005 650 / 0.779; 0.0065 633 / 0.773. Measured again once
-  /// the stages before had changed: 0.005 583 / 0.800; 0.004 597 / 0.807 (stuffedtoy 60 → 66,
-  /// its outline ratio 1.152 → 1.125); 0.003 624 / 0.814. With merges by darts
-  /// (Seam_removal_options::merge_darts), which save pieces: 0.003 594 / 0.816, 0.002 641 / 0.824.
-  double min_gain = 0.004;
+  /// the stages before had changed, without merges by darts: 0.005 583 / 0.800; 0.004 597 /
+  /// 0.807; 0.003 624 / 0.814 (stuffedtoy 71). With them (Seam_removal_options::merge_darts,
+  /// the default), which save pieces: 0.005 538 / 0.800; 0.003 594 / 0.816 (stuffedtoy 64);
+  /// 0.002 641 / 0.824.
+  double min_gain = 0.003;
   /// A cut whose smaller part goes to a neighbour (as many pieces) is made when it lowers the
   /// two pieces' shape defect by at least this share of the surface's area.
   double exchange_gain = 0.0005;

@@ -126,11 +126,10 @@ struct Seam_removal_options {
   /// (pieces, scraps, mean solidity, mean outline ratio, seam length / √area), neck gain 0.005
   /// (Piece_splitting_options::min_gain): none 583, 64, 0.800, 1.228, 22.08; 2 darts within
   /// 2 h 538, 54, 0.800, 1.249, 21.56 (dino 75 → 66 pieces, its scraps 23 → 12). With the
-  /// neck gain at 0.003, 2 darts within 1.5 h: 594, 49, 0.816, 1.214, 22.01, against 624, 63,
-  /// 0.814, 1.212, 22.40 without. Off by default: with it, the counts of tests and of merges
-  /// refused as containing a failure (not the pieces) came out differently on one and two
-  /// threads in a quarter of the runs on cow, which is not yet understood.
-  std::size_t merge_darts = 0;
+  /// neck gain at 0.003, the default, 2 darts within 1.5 h: 594, 49, 0.816, 1.214, 22.01,
+  /// against 624, 63, 0.814, 1.212, 22.40 without; within 2 h 601, 60, 0.816, 1.209, 22.03;
+  /// within 1.2 h 611, 66, 0.815, 1.217.
+  std::size_t merge_darts = 2;
   double merge_dart_margin = 1.5;
   /// A scrap that no neighbour can absorb as it is may be shared out among its neighbours,
   /// each face to the nearest (Removal_state::dissolve()), where each grown neighbour passes.
@@ -201,6 +200,7 @@ struct Removal_evaluation {
   bool contains_failure = false;  ///< refused as containing a piece known to fail
   double delta = 0;
   std::size_t failures_known = 0;  ///< Removal_state::failures_known() when it was evaluated
+  std::size_t failures_forgotten = 0;  ///< how often the failures learnt had been set aside then
   bool outdated = false;  ///< not evaluated: a or b had changed when a job ahead started it
   std::size_t applied_before = 0;  ///< merges applied before it was evaluated
   std::size_t version_a = 0, version_b = 0;  ///< the pieces' versions it was evaluated on
@@ -365,6 +365,7 @@ class Removal_state {
       return ev;
     }
     ev.failures_known = failures_.size();
+    ev.failures_forgotten = failures_forgotten_;
     ev.applied_before = applied_;
     ev.version_a = version_[a];
     ev.version_b = version_[b];
@@ -452,6 +453,7 @@ class Removal_state {
     std::sort(edges.begin(), edges.end());
     std::shared_lock<std::shared_mutex> lock(mutex_);
     ev.failures_known = failures_.size();
+    ev.failures_forgotten = failures_forgotten_;
     ev.applied_before = applied_;
     ev.version_a = version_[a];
     ev.version_b = version_[b];
@@ -512,8 +514,11 @@ class Removal_state {
       for (Edge_index e : ev.darts) set_seam(mesh_, seams_, seam_vertices_, e, true);
       seam_edges_.insert(seam_edges_.end(), ev.darts.begin(), ev.darts.end());
       std::sort(seam_edges_.begin(), seam_edges_.end());  // in the mesh's order, as built
-      // A failure learnt proves something only while pieces are as cut as before.
+      // A failure learnt proves something only while pieces are as cut as before. An
+      // evaluation made before may have been refused by one: it is no longer what evaluating
+      // now would give (still_valid()).
       for (auto& list : failures_of_piece_) list.clear();
+      ++failures_forgotten_;
     }
     if (a != b) {
       for (Face_index f : pieces_[b].faces) face_piece_[f] = a;
@@ -920,10 +925,12 @@ class Removal_state {
 
   /// Whether an evaluation made earlier (ahead of its turn) is what evaluating now would give:
   /// false when a or b has changed since, when a merge since changed the seams at one of
-  /// their vertices, or when a failure learnt since refuses that merge. Call it from the
-  /// thread that applies.
+  /// their vertices, when a failure learnt since refuses that merge, or when a merge with
+  /// darts has since set the failures learnt aside (one that refused it proves nothing now).
+  /// Call it from the thread that applies.
   bool still_valid(const Removal_evaluation& ev, std::vector<Edge_index> edges, int a, int b) const {
     if (ev.outdated || ev.version_a != version_[a] || ev.version_b != version_[b]) return false;
+    if (ev.failures_forgotten != failures_forgotten_) return false;
     if (ev.applied_before != applied_)
       for (int p : {a, b})
         for (Face_index f : pieces_[p].faces)
@@ -1143,6 +1150,7 @@ class Removal_state {
   std::vector<Failure> failures_;
   std::vector<std::vector<std::size_t>> failures_of_piece_;  // indices in failures_
   std::size_t applied_ = 0;                // merges applied so far
+  std::size_t failures_forgotten_ = 0;     // times the failures learnt were set aside (apply())
   std::vector<std::size_t> touched_at_;    // per vertex: the merge that last changed its seams
   mutable std::shared_mutex mutex_;        // evaluate() reads under it, apply() writes
 };
