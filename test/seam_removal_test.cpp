@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <functional>
+#include <limits>
 #include <random>
 #include <set>
 
@@ -919,6 +920,96 @@ TEST(SeamRemoval, TwoPiecesWhoseUnionFailsMergeWithADart) {
     const double rim = 2 * cone_sectors * std::sin(M_PI / cone_sectors), slant = std::sqrt(1 + cone_height * cone_height);
     if (merged) EXPECT_NEAR(length, rim + slant, 1e-9);
     else EXPECT_GT(length, rim + slant);
+  }
+}
+
+// A 16 × 16 grid: a strip one cell wide along its left, bottom and right sides (a U, 18 % of
+// the area, 1/16 wide), the rest divided at x = ½. The strip's union with either neighbour
+// passes (at most 400 faces), but is a block with a hook round the other (solidity under
+// 0.6). Narrower than min_piece_width alone, the strip is no scrap by its size: it is not
+// merged whole; shared out between its neighbours (dissolve_scraps) it leaves two rectangles,
+// else it stays. Where it is a scrap by its size (small_piece_area above its share), it is
+// merged whole, the shape aside.
+TEST(SeamRemoval, APieceNarrowOnlyIsAbsorbedOnlyWhereTheShapePasses) {
+  struct Case {
+    bool small_by_size, dissolve;
+    std::size_t merged, dissolved;
+  };
+  for (const Case c : {Case{false, false, 0, 0}, Case{false, true, 0, 1}, Case{true, false, 1, 0}}) {
+    SCOPED_TRACE(testing::Message() << (c.small_by_size ? "a scrap by its size" : "narrow only")
+                                    << (c.dissolve ? ", dissolved" : ""));
+    Grid_pieces grid(16, 3, [](int i, int j, int) { return i == 0 || j == 0 || i == 15 ? 0 : 2 * i < 16 ? 1 : 2; });
+    ASSERT_EQ(grid.pieces[0].faces.size(), 92u);
+    const auto hard = grid.mesh.add_property_map<Edge_index, bool>("e:hard_seam", false).first;
+    const auto weights = grid.mesh.add_property_map<Edge_index, double>("e:weight", 1.0).first;
+    Seam_removal_options options;
+    options.min_piece_width = 3.0 / 16;
+    options.small_piece_area = c.small_by_size ? 0.2 : 0.005;
+    options.dissolve_scraps = c.dissolve;
+    const At_most_faces_tester tester{400};
+    Removal_state<At_most_faces_tester> state(grid.mesh, grid.seams, grid.seam_vertices, hard, weights,
+                                              grid.pieces, tester, options);
+    ASSERT_LT(state.width(0), options.min_piece_width);
+    for (int q : {1, 2}) {  // either union passes, and its shape would be refused in a merge
+      const Removal_evaluation ev = state.evaluate(grid.shared(0, q), 0, q, true);
+      ASSERT_TRUE(ev.passes);
+      auto rule = state.shape_rule(0, q);
+      rule.absorbs_scrap = false;
+      EXPECT_TRUE(state.refuses_shape(rule, ev.shape, 0, std::numeric_limits<double>::infinity()));
+    }
+    Seam_removal_result result;
+    internal::absorb_small_pieces(state, Mean_unnaturalness{}, options, result);
+    EXPECT_EQ(result.absorbed_small + result.darted_small, c.merged);
+    EXPECT_EQ(result.dissolved_small, c.dissolved);
+    const std::vector<Flattened_patch> pieces = state.take_pieces();
+    ASSERT_EQ(pieces.size(), c.merged + c.dissolved > 0 ? 2u : 3u);
+    for (const Flattened_patch& p : pieces) {
+      EXPECT_TRUE(grid.laid_out_within(p, options.test));
+      const Patch_view view(grid.mesh, grid.seams, grid.seam_vertices, p.faces);
+      if (c.dissolved > 0) EXPECT_GT(measure_piece_shape(view, p.uv).solidity, 0.95);
+    }
+  }
+}
+
+// The lower half of a 16 × 16 grid with an arm two cells wide up the right side (x > ⅞, y
+// from ½ to 15/16) round its neighbour, as a scrap's union may leave it at the end. The final
+// stage divides the two anew along the chord between the ends of their seam: both pieces
+// compact, the seam shorter, both sides of it one length, the piece count kept. Without
+// rounds nothing changes.
+TEST(FinalFlattening, AnArmLeftAtTheEndIsRedrawnWithItsSeamsEqual) {
+  for (const std::size_t rounds : {std::size_t{6}, std::size_t{0}}) {
+    SCOPED_TRACE(testing::Message() << rounds << " rounds");
+    Grid_pieces grid(16, 2, [](int i, int j, int) { return j < 8 || (i >= 14 && j < 15) ? 0 : 1; });
+    const auto hard = grid.mesh.add_property_map<Edge_index, bool>("e:hard_seam", false).first;
+    const auto weights = grid.mesh.add_property_map<Edge_index, double>("e:weight", 1.0).first;
+    const double before = grid.seam_length();
+    ASSERT_NEAR(before, 0.875 + 0.4375 + 0.125, 1e-12);
+    Final_flattening_options options;
+    options.reshape_rounds = rounds;
+    options.threads = 1;
+    const At_most_faces_tester tester{400};
+    Final_flattening_result result;
+    const std::size_t reshaped =
+        reshape_final_pieces(grid.mesh, grid.seams, grid.seam_vertices, hard, weights, grid.pieces, tester, options, result);
+    EXPECT_EQ(reshaped, rounds > 0 ? 1u : 0u);
+    EXPECT_EQ(result.reshaped_pairs, reshaped);
+    EXPECT_EQ(result.reshapes_given_back, 0u);
+    ASSERT_EQ(grid.pieces.size(), 2u);
+    const Pattern_check check = check_patterns(grid.mesh, grid.seams, grid.seam_vertices, grid.pieces);
+    EXPECT_EQ(check.flipped_faces, 0u);
+    EXPECT_EQ(check.self_overlapping_pieces, 0u);
+    EXPECT_LE(check.worst_seam_mismatch, options.max_mismatch);
+    for (const Flattened_patch& p : grid.pieces) {
+      EXPECT_TRUE(grid.laid_out_within(p, options.test));
+      EXPECT_LE(p.faces.size(), 400u);
+    }
+    if (rounds > 0) {
+      EXPECT_GT(check.shape.solidity_min, 0.9);
+      EXPECT_LT(grid.seam_length(), before - 0.2);
+    } else {
+      EXPECT_LT(check.shape.solidity_min, 0.85);
+      EXPECT_NEAR(grid.seam_length(), before, 1e-12);
+    }
   }
 }
 

@@ -15,6 +15,7 @@
 #include <plushseg/developability.h>
 #include <plushseg/flattening.h>
 #include <plushseg/internal/parallel.h>
+#include <plushseg/internal/seam_overlay.h>
 #include <plushseg/local_seams.h>
 #include <plushseg/patch_view.h>
 #include <plushseg/seam_graph.h>
@@ -79,6 +80,9 @@ struct Final_flattening_options {
   /// absorb_small_final_pieces(): how many times the scraps are absorbed, each time leaving
   /// alone those whose absorption the seams could not follow.
   std::size_t max_absorption_rounds = 4;
+  /// reshape_final_pieces(): rounds in which two neighbours are divided anew where that leaves
+  /// better shapes, as seam removal does (Seam_removal_options::reshape_rounds; 0: none).
+  std::size_t reshape_rounds = Seam_removal_options().reshape_rounds;
   /// Worker threads, one piece each (0: all available). Results do not depend on it.
   std::size_t threads = 0;
 };
@@ -101,6 +105,10 @@ struct Final_flattening_result {
   std::size_t absorption_rounds = 0;  ///< passes of the final scrap absorption (0: no scraps)
   /// Scraps whose merge could not follow its seams, left as they were in the last pass.
   std::size_t scraps_left_alone = 0;
+  /// Neighbours divided anew for shape at the end (reshape_final_pieces()).
+  std::size_t reshaped_pairs = 0;
+  /// Pairs reshaped but given back, as the seams could then not be equalised.
+  std::size_t reshapes_given_back = 0;
 };
 
 namespace internal {
@@ -379,6 +387,54 @@ Final_flattening_result finalize_pieces(const Surface_mesh& mesh, Seam_edge_map 
   return total;
 }
 
+namespace internal {
+
+// What the final stage's scraps and reshapes are held to, as seam removal's.
+inline Seam_removal_options final_removal_options(const Final_flattening_options& options) {
+  Seam_removal_options removal;
+  removal.test = options.test;
+  removal.small_piece_faces = options.small_piece_faces;
+  removal.min_piece_width = options.min_piece_width;
+  removal.scrap_darts = options.scrap_darts;
+  removal.dissolve_scraps = options.dissolve_scraps;
+  removal.reshape_rounds = options.reshape_rounds;
+  removal.threads = options.threads;
+  return removal;
+}
+
+// The pieces and the seams as a stage found them, to go back to (scraps cut anew and reshaped
+// pairs add seams too).
+struct Saved_pieces {
+  std::vector<Flattened_patch> pieces;
+  std::vector<char> was_seam;
+  Saved_pieces(const Surface_mesh& mesh, Seam_edge_map seams, const std::vector<Flattened_patch>& now)
+      : pieces(now), was_seam(mesh.number_of_edges(), 0) {
+    for (Edge_index e : mesh.edges()) was_seam[e.idx()] = seams[e];
+  }
+  void restore(const Surface_mesh& mesh, Seam_edge_map seams, Seam_vertex_map seam_vertices,
+               std::vector<Flattened_patch>& now) const {
+    now = pieces;
+    for (Edge_index e : mesh.edges())
+      if (const bool was = was_seam[e.idx()] != 0; seams[e] != was) set_seam(mesh, seams, seam_vertices, e, was);
+  }
+};
+
+// Whether a piece laid out as `uv` can follow its seams: every side of them within half the
+// allowed mismatch of its 3D length, as it is or once equalised (the test still passing).
+inline bool follows_its_seams(const Patch_view& view, const std::vector<Eigen::Vector2d>& uv,
+                              const Final_flattening_options& options) {
+  const double side_limit = options.max_mismatch / 2;
+  const std::vector<Run_target> runs = boundary_run_targets(view);
+  if (worst_run_error(runs, uv) <= side_limit) return true;
+  Final_flattening_options equalising = options;
+  equalising.accept_run_error = side_limit;
+  bool flattened = false;
+  const Developability_result r = equalised_layout(view, uv, equalising, flattened);
+  return r.passes && worst_run_error(runs, r.uv) <= side_limit;
+}
+
+}  // namespace internal
+
 /// Splitting pieces that cannot follow their seams leaves some tiny ones, which nobody wants
 /// to cut from fabric. Each is merged into the neighbour with which it passes the test (hard
 /// seams stay), or else cut anew with one (Seam_removal_options::recut_scraps), and the pieces
@@ -393,44 +449,26 @@ std::size_t absorb_small_final_pieces(const Surface_mesh& mesh, Seam_edge_map se
                                       Final_flattening_result& result) {
   double total_area = 0;
   for (const Flattened_patch& p : pieces) total_area += p.area;
-  Seam_removal_options removal;
-  removal.test = options.test;
-  removal.small_piece_faces = options.small_piece_faces;
-  removal.min_piece_width = options.min_piece_width;
-  removal.scrap_darts = options.scrap_darts;
-  removal.dissolve_scraps = options.dissolve_scraps;
-  removal.threads = options.threads;
+  const Seam_removal_options removal = internal::final_removal_options(options);
   auto is_scrap = [&](const Flattened_patch& p) {
     return p.faces.size() < options.small_piece_faces || p.area < removal.small_piece_area * total_area;
   };
   bool any_small = options.min_piece_width > 0;  // known only once measured
   for (const Flattened_patch& p : pieces) any_small = any_small || is_scrap(p);
   if (!any_small) return 0;
-  const std::vector<Flattened_patch> before = pieces;
+  const internal::Saved_pieces saved(mesh, seams, pieces);
+  const std::vector<Flattened_patch>& before = saved.pieces;
   std::vector<int> piece_before(mesh.number_of_faces(), -1);
   for (std::size_t k = 0; k < before.size(); ++k)
     for (Face_index f : before[k].faces) piece_before[f] = static_cast<int>(k);
-  std::vector<char> was_seam(mesh.number_of_edges(), 0);  // scraps cut anew add seams too
-  for (Edge_index e : mesh.edges()) was_seam[e.idx()] = seams[e];
-  auto restore = [&] {
-    pieces = before;
-    for (Edge_index e : mesh.edges())
-      if (const bool was = was_seam[e.idx()] != 0; seams[e] != was) set_seam(mesh, seams, seam_vertices, e, was);
-  };
+  auto restore = [&] { saved.restore(mesh, seams, seam_vertices, pieces); };
   // A merge is taken only where equalising could pull the union's seam sides within half the
   // allowed mismatch, as the pieces' own were; else the next best neighbour is tried. A union
   // that passes the test but cannot follow its seams fails the whole round, and the next round
   // leaves its scraps alone and tests every merge again: triceratops at 30 cm now keeps 17
   // absorptions in one round where it kept 16 in two.
-  Final_flattening_options equalising = options;
-  const double side_limit = options.max_mismatch / 2;
-  equalising.accept_run_error = side_limit;
   const auto follows = [&](const Patch_view& view, const Flattened_patch& piece) {
-    const std::vector<Run_target> runs = boundary_run_targets(view);
-    if (worst_run_error(runs, piece.uv) <= side_limit) return true;
-    bool flattened = false;
-    const Developability_result r = internal::equalised_layout(view, piece.uv, equalising, flattened);
-    return r.passes && worst_run_error(runs, r.uv) <= side_limit;
+    return internal::follows_its_seams(view, piece.uv, options);
   };
   std::vector<int> left_alone;  // pieces of `before` whose absorption the seams cannot follow
   for (std::size_t round = 0; round < options.max_absorption_rounds; ++round) {
@@ -494,6 +532,48 @@ std::size_t absorb_small_final_pieces(const Surface_mesh& mesh, Seam_edge_map se
     if (left_alone.size() == left_before) break;  // nothing to leave out: give up
   }
   restore();
+  return 0;
+}
+
+/// The scraps' unions ignore shape (a scrap left on the sheet is worse): a union may wrap an
+/// arm round a neighbour or close round one. Once they are absorbed, neighbours are divided
+/// anew along a straight chord between corners of their outline where that leaves better
+/// shapes (internal::reshape_neighbour_pairs(), as seam removal does before its scraps; the
+/// piece count stays) and both parts can follow their seams, and the pieces are equalised
+/// again. Where a seam then disagrees by more than `max_mismatch`, every reshape is given
+/// back. Returns the pairs reshaped.
+template <class Tester, class EdgeWeightMap, class HardSeamMap>
+std::size_t reshape_final_pieces(const Surface_mesh& mesh, Seam_edge_map seams, Seam_vertex_map seam_vertices,
+                                 HardSeamMap hard, EdgeWeightMap weights, std::vector<Flattened_patch>& pieces,
+                                 const Tester& tester, const Final_flattening_options& options,
+                                 Final_flattening_result& result) {
+  if (options.reshape_rounds == 0 || pieces.size() < 2) return 0;
+  const Seam_removal_options removal = internal::final_removal_options(options);
+  const internal::Saved_pieces saved(mesh, seams, pieces);
+  Seam_removal_result reshaped;
+  {
+    Removal_state<Tester> state(mesh, seams, seam_vertices, hard, weights, pieces, tester, removal);
+    const auto keeps = [&](const Recut_evaluation& division) {
+      const internal::Seam_edge_overlay<Seam_edge_map> divided{seams, &division.removed, &division.cut};
+      const internal::Seam_vertices_of<decltype(divided)> divided_vertices{&mesh, divided};
+      return std::all_of(division.parts.begin(), division.parts.end(), [&](const Flattened_patch& part) {
+        return internal::follows_its_seams(Patch_view(mesh, divided, divided_vertices, part.faces), part.uv, options);
+      });
+    };
+    internal::reshape_neighbour_pairs(state, Mean_unnaturalness{}, removal, reshaped, keeps);
+    if (reshaped.reshaped_pairs == 0) return 0;
+    pieces = state.take_pieces();
+  }
+  sort_pieces(pieces);
+  const Final_flattening_result again = equalize_seam_lengths(mesh, seams, seam_vertices, pieces, options);
+  if (again.worst_mismatch_after <= options.max_mismatch) {
+    result.worst_mismatch_after = again.worst_mismatch_after;
+    result.worst_delta = again.worst_delta;
+    result.reshaped_pairs = reshaped.reshaped_pairs;
+    return reshaped.reshaped_pairs;
+  }
+  saved.restore(mesh, seams, seam_vertices, pieces);
+  result.reshapes_given_back = reshaped.reshaped_pairs;
   return 0;
 }
 

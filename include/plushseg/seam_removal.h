@@ -32,6 +32,7 @@
 #include <algorithm>
 #include <array>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -1255,6 +1256,8 @@ void greedy_pass(State& state, const Importance& importance,
 // Scraps (fewer than small_piece_faces faces, or under small_piece_area of the surface):
 // each merges into the neighbour that passes and keeps shapes best (the least shape defect
 // added, then the lowest δ), the shape budget aside: a scrap left on the sheet is worse.
+// Pieces narrower than min_piece_width but no scraps by their size go only where the shape
+// passes.
 // `left_alone`: pieces of the state as it was made (their indices) that stay as they are.
 // `follows`, when given, must also accept a plain merge's piece (on the merged patch) before it
 // is applied; the next best neighbour is tried where it does not.
@@ -1330,8 +1333,23 @@ void absorb_small_pieces(State& state, const Importance& importance,
         const Removal_evaluation &ex = evaluations[x], &ey = evaluations[y];
         return ex.defect_change < ey.defect_change || (ex.defect_change == ey.defect_change && ex.delta < ey.delta);
       });
+      // A piece that is a scrap by its width alone is no scrap by its size: it goes only where
+      // the union's shape (or, dissolved, each grown neighbour's) passes as a merge's must
+      // (refuses_shape()). Else the union wraps round a neighbour, or the seams it shares on
+      // other runs close it into a ring (triceratops: a leg's pieces and the toes between them
+      // merged into one of 4 % of the surface, its outline 2.8 times its hull's); a narrow
+      // piece left is the lesser harm.
+      const bool narrow_only = state.piece(p).faces.size() >= options.small_piece_faces &&
+                               state.piece(p).area >= options.small_piece_area * state.total_area();
+      auto shape_passes = [&](int q, const Piece_shape& shape) {
+        if (!narrow_only) return true;
+        auto rule = state.shape_rule(std::min(p, q), std::max(p, q));
+        rule.absorbs_scrap = false;
+        return !state.refuses_shape(rule, shape, 0.0, std::numeric_limits<double>::infinity());
+      };
       for (std::size_t k : passing) {
         const int q = merges[k].first;
+        if (!shape_passes(q, evaluations[k].shape)) continue;
         if (follows && !follows(state.merged_view(*merges[k].second, std::min(p, q), std::max(p, q)), evaluations[k].piece))
           continue;
         best = q;
@@ -1349,7 +1367,10 @@ void absorb_small_pieces(State& state, const Importance& importance,
         // No neighbour takes all of it: perhaps each takes its side.
         Dissolve_evaluation dissolved = state.dissolve(p);
         result.tests += dissolved.tests;
-        if (dissolved.passes) {
+        bool shapes_pass = true;
+        for (std::size_t k = 0; k < dissolved.grown.size(); ++k)
+          shapes_pass = shapes_pass && shape_passes(dissolved.grown[k], dissolved.shapes[k]);
+        if (dissolved.passes && shapes_pass) {
           state.apply(p, std::move(dissolved));
           ++result.dissolved_small;
           merged = true;
@@ -1372,8 +1393,9 @@ void absorb_small_pieces(State& state, const Importance& importance,
         for (std::size_t k = 0; k < neighbours.size(); ++k) {
           Removal_evaluation& ev = darted[k];
           result.tests += ev.dart_tests;
-          if (ev.passes && (best < 0 || ev.defect_change < best_ev.defect_change ||
-                            (ev.defect_change == best_ev.defect_change && ev.delta < best_ev.delta))) {
+          if (ev.passes && shape_passes(neighbours[k].first, ev.shape) &&
+              (best < 0 || ev.defect_change < best_ev.defect_change ||
+               (ev.defect_change == best_ev.defect_change && ev.delta < best_ev.delta))) {
             best = neighbours[k].first;
             best_ev = std::move(ev);
           }
@@ -1416,10 +1438,12 @@ void absorb_small_pieces(State& state, const Importance& importance,
 // the other goes, and the seam between them becomes a straight line of the layout, no longer
 // than before. In rounds: every pair not tried in its current form is divided anew side by side,
 // and the results are applied in order of the gain, each on pieces no earlier one this round
-// has changed; so the result does not depend on the number of threads.
+// has changed; so the result does not depend on the number of threads. `keeps`, when given,
+// must also accept a division before it is applied.
 template <class State, class Importance>
 void reshape_neighbour_pairs(State& state, const Importance& importance, const Seam_removal_options& options,
-                           Seam_removal_result& result) {
+                           Seam_removal_result& result,
+                           const std::function<bool(const Recut_evaluation&)>& keeps = {}) {
   std::set<std::tuple<int, std::size_t, int, std::size_t>> tried;  // (a, version, b, version)
   for (std::size_t round = 0; round < options.reshape_rounds; ++round) {
     std::map<std::pair<int, int>, std::vector<Edge_index>> shared;
@@ -1463,7 +1487,7 @@ void reshape_neighbour_pairs(State& state, const Importance& importance, const S
     std::set<int> changed;
     for (const Gain& g : gains) {
       const auto [a, b] = pairs[g.k].first;
-      if (changed.count(a) || changed.count(b)) continue;
+      if (changed.count(a) || changed.count(b) || (keeps && !keeps(recuts[g.k]))) continue;
       state.apply(a, b, std::move(recuts[g.k]));
       changed.insert(a);
       changed.insert(b);

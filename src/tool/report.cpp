@@ -254,6 +254,8 @@ Json final_flattening_json(const Final_flattening_result& r, const Pattern_check
   j["dissolved_small_pieces"] = r.dissolved_small;
   j["absorption_rounds"] = r.absorption_rounds;
   j["scraps_left_alone"] = r.scraps_left_alone;
+  j["reshaped_pairs"] = r.reshaped_pairs;
+  j["reshapes_given_back"] = r.reshapes_given_back;
   // Checked on the layouts written, every run.
   j["checks"] = {{"flipped_faces", check.flipped_faces},
                  {"self_overlapping_pieces", check.self_overlapping_pieces},
