@@ -274,6 +274,9 @@ TEST(Tool, FullRunWritesATrueSizeSewingSheet) {
   const auto& finished = report["final_flattening"];
   EXPECT_LE(finished["absorption_rounds"].get<int>(), 4);
   EXPECT_GE(finished["scraps_left_alone"].get<int>() + 1, finished["absorption_rounds"].get<int>());
+  // The scraps' unions leave pairs worth dividing anew, and their seams follow.
+  EXPECT_GT(finished["reshaped_pairs"].get<int>(), 0);
+  EXPECT_EQ(finished["reshapes_given_back"].get<int>(), 0);
   const auto& necks = report["neck_splitting"];
   // Each cut is made while a piece is tried.
   EXPECT_LE(necks["cuts"].get<int>() + necks["parts_given_to_a_neighbour"].get<int>(), necks["pieces_tried"].get<int>());
@@ -340,7 +343,7 @@ TEST(Tool, ShapeOptionsReachTheStages) {
   const std::string out = dir.file("toy");
   const Tool_run r = run_tool(test::data_path("elephant.off") + " -o " + out +
                                   " --size 30cm --split isoline --darts 0 --shape-budget inf --min-solidity 0"
-                                  " --max-outline-ratio inf --strategy smallest -q",
+                                  " --max-outline-ratio inf --strategy smallest --reshape-rounds 0 -q",
                               dir);
   ASSERT_EQ(r.status, 0) << r.err;
   const auto report = nlohmann::json::parse(read_file(out + "/report.json"));
@@ -349,6 +352,9 @@ TEST(Tool, ShapeOptionsReachTheStages) {
   EXPECT_EQ(report["local_seams"]["straight_splits"], 0);
   EXPECT_EQ(report["seam_removal"]["strategy"], "smallest");
   EXPECT_EQ(report["seam_removal"]["refused_for_shape"], 0);
+  EXPECT_EQ(report["seam_removal"]["reshaped_pairs"], 0);
+  EXPECT_EQ(report["final_flattening"]["reshaped_pairs"], 0);
+  EXPECT_EQ(report["final_flattening"]["reshapes_given_back"], 0);
   EXPECT_TRUE(report["final_flattening"]["checks"]["passed"].get<bool>());
 }
 

@@ -171,9 +171,9 @@ void add_options(CLI::App& app, Command_line& cl) {
       ->check(non_negative_or_infinity)
       ->capture_default_str();
   app.add_option("--reshape-rounds", cl.removal.removal.reshape_rounds,
-                 "After seam removal, rounds in which two neighbours are divided anew along a "
-                 "straight chord between corners of their outline where that leaves better "
-                 "shapes (0: none)")
+                 "After seam removal, and again after the final flattening's scraps, rounds in "
+                 "which two neighbours are divided anew along a straight chord between corners "
+                 "of their outline where that leaves better shapes (0: none)")
       ->capture_default_str();
   app.add_flag("--remove-after-reshape", cl.removal.removal.remove_after_reshape,
                "After reshaping, try the merges of the reshaped pieces again, and reshape once more: "
@@ -520,6 +520,7 @@ int run(Command_line& cl) {
     final_options.threads = cl.structural.threads;
     if (removal) final_options.min_piece_width = cl.removal.removal.min_piece_width;
     final_options.scrap_darts = cl.removal.removal.scrap_darts;
+    final_options.reshape_rounds = cl.removal.removal.reshape_rounds;
     final_options.dissolve_scraps = cl.removal.removal.dissolve_scraps;
     finalized = plushseg::finalize_flattening(prepared, seams, pieces, cl.developable, final_options);
     patches = pieces.size();
