@@ -1268,10 +1268,12 @@ void absorb_small_pieces(State& state, const Importance& importance,
                          const std::function<bool(const Patch_view&, const Flattened_patch&)>& follows = {}) {
   std::set<std::pair<int, std::size_t>> tried;  // (piece, version)
   for (int p : left_alone) tried.insert({p, 0});
-  auto small = [&](int p) {
+  auto scrap_by_size = [&](int p) {
     return state.piece(p).faces.size() < options.small_piece_faces ||
-           state.piece(p).area < options.small_piece_area * state.total_area() ||
-           (options.min_piece_width > 0 && state.width(p) < options.min_piece_width);
+           state.piece(p).area < options.small_piece_area * state.total_area();
+  };
+  auto small = [&](int p) {
+    return scrap_by_size(p) || (options.min_piece_width > 0 && state.width(p) < options.min_piece_width);
   };
   for (;;) {
     const std::vector<Removal_segment> segments = state.segments(importance);
@@ -1339,8 +1341,7 @@ void absorb_small_pieces(State& state, const Importance& importance,
       // other runs close it into a ring (triceratops: a leg's pieces and the toes between them
       // merged into one of 4 % of the surface, its outline 2.8 times its hull's); a narrow
       // piece left is the lesser harm.
-      const bool narrow_only = state.piece(p).faces.size() >= options.small_piece_faces &&
-                               state.piece(p).area >= options.small_piece_area * state.total_area();
+      const bool narrow_only = !scrap_by_size(p);
       auto shape_passes = [&](int q, const Piece_shape& shape) {
         if (!narrow_only) return true;
         auto rule = state.shape_rule(std::min(p, q), std::max(p, q));
