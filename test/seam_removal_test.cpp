@@ -2,6 +2,7 @@
 #include "test_meshes.h"
 
 #include <plushseg/final_flattening.h>
+#include <plushseg/internal/layout_reuse.h>
 #include <plushseg/outline_teeth.h>
 #include <plushseg/piece_splitting.h>
 #include <plushseg/pipeline.h>
@@ -11,6 +12,7 @@
 
 #include <functional>
 #include <limits>
+#include <map>
 #include <random>
 #include <set>
 
@@ -1114,6 +1116,111 @@ TEST(OutlineTeeth, ATriangleStickingIntoItsNeighbourMovesAcross) {
       measure_flattening(view, Patch_geometry(view), {}, measured);
       EXPECT_TRUE(measured.passes);
       EXPECT_NEAR(p.area, 0.5 + (hard_tooth ? (p.faces.front() == Face_index(0) ? 1.0 : -1.0) / 128 : 0.0), 1e-12);
+    }
+  }
+}
+
+// A spike of two triangles of the lower piece, round a middle vertex c of the base line y = 0,
+// reaches up to v = (0, 1) into the upper piece: v's two seam edges meet at 53°. The
+// neighbour takes the fan, and the seam, 1.5 + 2 × √1.25 + 1.5 long through v, becomes the
+// straight line y = 0 (4 long). The fan's far corner c lies on no outline of the upper piece:
+// its place comes from the lower piece's layout. Only triangles move without fans, and no fan
+// moves wider than max_fan_angle, nor where it would leave the losing piece under keep_area.
+// (The upper piece's own fans at the spike's foot, two faces each, meet at 117°: under 1.5
+// rad they stay.)
+struct Spike_pieces : Labelled_pieces {
+  Spike_pieces() {
+    std::map<std::pair<int, int>, Vertex_index> v;  // tenths
+    auto at = [&](int x, int y) {
+      auto [it, added] = v.try_emplace({x, y});
+      if (added) it->second = mesh.add_vertex(Point_3(x / 10.0, y / 10.0, 0));
+      return it->second;
+    };
+    auto face = [&](std::pair<int, int> a, std::pair<int, int> b, std::pair<int, int> c, int l) {
+      mesh.add_face(at(a.first, a.second), at(b.first, b.second), at(c.first, c.second));
+      label.push_back(l);
+    };
+    const std::pair<int, int> a{-5, 0}, c{0, 0}, b{5, 0}, tip{0, 10};
+    face({-20, -10}, {20, -10}, c, 0);
+    face({20, -10}, {20, 0}, b, 0);
+    face({20, -10}, b, c, 0);
+    face({-20, -10}, c, a, 0);
+    face({-20, -10}, a, {-20, 0}, 0);
+    face(a, c, tip, 0);  // the spike
+    face(c, b, tip, 0);
+    const std::pair<int, int> p{-10, 10}, q{10, 10};
+    face({-20, 0}, a, p, 1);
+    face(a, tip, p, 1);
+    face({-20, 0}, p, {-20, 20}, 1);
+    face({-20, 20}, p, {0, 20}, 1);
+    face(p, tip, {0, 20}, 1);
+    face({0, 20}, tip, q, 1);
+    face({0, 20}, q, {20, 20}, 1);
+    face(tip, b, q, 1);
+    face(b, {20, 0}, q, 1);
+    face(q, {20, 0}, {20, 20}, 1);
+    cut(2);
+  }
+};
+
+TEST(OutlineTeeth, AFanOfTwoTrianglesMovesAcrossWhereFansAreAsked) {
+  struct Case {
+    std::size_t fan_faces;
+    double fan_angle;
+    double keep_area;
+    bool moves;
+  };
+  // The lower piece's area is 4.5 with the spike; keeping 4.5 keeps the spike on it.
+  for (const Case c : {Case{2, 1.5, 0, true}, Case{1, 1.5, 0, false}, Case{3, 0.9, 0, false}, Case{3, 1.5, 4.5, false},
+                       Case{3, 1.5, 4, true}}) {
+    SCOPED_TRACE(testing::Message() << c.fan_faces << " faces, " << c.fan_angle << " rad, keep " << c.keep_area);
+    Spike_pieces spike;
+    const auto hard = spike.mesh.add_property_map<Edge_index, bool>("e:hard_seam", false).first;
+    const double before = spike.seam_length();
+    ASSERT_NEAR(before, 3 + 2 * std::sqrt(1.25), 1e-12);
+    Outline_teeth_options options;
+    options.max_fan_faces = c.fan_faces;
+    options.max_fan_angle = c.fan_angle;
+    options.keep_area = c.keep_area;
+    std::vector<Flattened_patch> pieces = spike.pieces;
+    const Outline_teeth_result result =
+        move_outline_teeth(spike.mesh, spike.seams, spike.seam_vertices, hard, pieces, options);
+    EXPECT_EQ(result.teeth, c.fan_faces > 1 && c.fan_angle > 1 ? 1u : 0u);
+    EXPECT_EQ(result.moved, c.moves ? 1u : 0u);
+    EXPECT_NEAR(spike.seam_length(), c.moves ? 4.0 : before, 1e-12);
+    ASSERT_EQ(pieces.size(), 2u);
+    std::size_t faces = 0;
+    for (const Flattened_patch& p : pieces) {
+      EXPECT_TRUE(spike.laid_out_within(p, options.test));
+      faces += p.faces.size();
+    }
+    EXPECT_EQ(faces, 17u);
+    // The upper piece (the one with the top corners) holds the spike once it moved.
+    const Flattened_patch& upper = pieces[0].area > pieces[1].area ? pieces[0] : pieces[1];
+    EXPECT_NEAR(upper.area, 8 - (c.moves ? 0.0 : 0.5), 1e-12);
+  }
+}
+
+// A layout 15 % too large every way (each face 32 % too large, over 2h): reuse_layout() does
+// not relax it by default, and with re-weighting rounds relaxes it on to one that passes.
+TEST(LayoutReuse, ALayoutFarPastHIsRelaxedOnlyWhenAskedToGoOnUntilItPasses) {
+  Grid_pieces grid(8, 2, [](int, int j, int) { return j < 4 ? 0 : 1; });
+  Flattened_patch scaled = grid.pieces[0];
+  for (Eigen::Vector2d& x : scaled.uv) x *= 1.15;
+  const Patch_view view(grid.mesh, grid.seams, grid.seam_vertices, scaled.faces);
+  for (const std::size_t rounds : {std::size_t{0}, std::size_t{4}}) {
+    SCOPED_TRACE(testing::Message() << rounds << " rounds");
+    internal::Layout_reuse_options options;
+    options.reweight_rounds = rounds;
+    if (rounds) options.relax_from = 8;
+    Developability_result test;
+    const bool reused = internal::reuse_layout(grid.mesh, grid.seams, grid.seam_vertices, view, scaled, options, test);
+    EXPECT_EQ(reused, rounds > 0);
+    if (rounds) {
+      EXPECT_TRUE(test.passes);
+      EXPECT_LE(test.delta, options.test.threshold);
+    } else {
+      EXPECT_NEAR(test.delta, 1.15 * 1.15 - 1, 1e-9);
     }
   }
 }

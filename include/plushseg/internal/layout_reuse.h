@@ -25,17 +25,24 @@ struct Layout_reuse_options {
   /// `relax_iterations`; 0: no relaxation.
   double length_weight = 20;
   std::size_t relax_iterations = 30;
+  /// The relaxation is tried only where the layout as it is stays within this many times h.
+  double relax_from = 2;
+  /// 0: the relaxation ends once the sides are at their lengths. Otherwise it goes on to a
+  /// layout that also passes the test, with this many re-weighting rounds towards the faces
+  /// beyond h (Arap_options::reweight_rounds).
+  std::size_t reweight_rounds = 0;
 };
 
 /// The layout of `from` on the faces of `view` (which `from`'s layout places), measured:
 /// true when it passes `options.test` and keeps the seam sides at their lengths, as it is or
 /// relaxed. `seams` and `seam_vertices` are those `from` was laid out on; `test` receives the
-/// layout and its measures.
+/// layout and its measures. `other`, when given, places the corners `from` does not, fitted
+/// onto `from`'s layout by a rigid motion (joined_layout()).
 inline bool reuse_layout(const Surface_mesh& mesh, Seam_edge_map seams, Seam_vertex_map seam_vertices,
                          const Patch_view& view, const Flattened_patch& from, const Layout_reuse_options& options,
-                         Developability_result& test) {
+                         Developability_result& test, const Flattened_patch* other = nullptr) {
   if (!view.is_disc()) return false;
-  test.uv = joined_layout(view, from, nullptr);
+  test.uv = joined_layout(view, from, other);
   test.tester = from.tester;
   const Patch_geometry g(view);
   measure_flattening(view, g, options.test, test);
@@ -43,12 +50,20 @@ inline bool reuse_layout(const Surface_mesh& mesh, Seam_edge_map seams, Seam_ver
   const double allowed = std::max(options.max_run_error, worst_run_error(boundary_run_targets(before), from.uv));
   const std::vector<Run_target> runs = boundary_run_targets(view);
   if (test.passes && worst_run_error(runs, test.uv) <= allowed) return true;
-  if (options.relax_iterations == 0 || test.delta > 2 * options.test.threshold) return false;
+  const bool until_passing = options.reweight_rounds > 0;
+  if (options.relax_iterations == 0 || test.delta > options.relax_from * options.test.threshold) return false;
   Arap_options arap;
   arap.iterations = options.relax_iterations;
   arap.tolerance = 1e-9;
+  arap.reweight_rounds = options.reweight_rounds;
+  arap.reweight_above = options.test.threshold;
   const Flattening_monitor reached = [&](const std::vector<Eigen::Vector2d>& uv, std::size_t iteration) {
-    return iteration > 0 && worst_run_error(runs, uv) <= allowed;
+    if (iteration == 0 || worst_run_error(runs, uv) > allowed) return false;
+    if (!until_passing) return true;
+    Developability_result probe;
+    probe.uv = uv;
+    measure_flattening(view, g, options.test, probe);
+    return probe.passes;
   };
   Flattening relaxed = flatten_arap(view, g, test.uv, arap, reached, {}, options.length_weight, runs);
   if (!relaxed.ok) return false;
