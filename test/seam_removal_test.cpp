@@ -1201,6 +1201,32 @@ TEST(OutlineTeeth, AFanOfTwoTrianglesMovesAcrossWhereFansAreAsked) {
   }
 }
 
+// The final flattening's last step moves the spike too, and reports it; without re-weighting
+// rounds it looks for no teeth.
+TEST(FinalFlattening, TheTeethLeftAtTheEndMoveAcross) {
+  for (const std::size_t rounds : {std::size_t{4}, std::size_t{0}}) {
+    SCOPED_TRACE(testing::Message() << rounds << " rounds");
+    Spike_pieces spike;
+    const auto hard = spike.mesh.add_property_map<Edge_index, bool>("e:hard_seam", false).first;
+    Final_flattening_options options;
+    options.teeth_reweight_rounds = rounds;
+    options.teeth_fan_angle = 1.5;  // the spike's tip, not its foot (Spike_pieces)
+    Final_flattening_result result;
+    const std::size_t moved =
+        move_final_outline_teeth(spike.mesh, spike.seams, spike.seam_vertices, hard, spike.pieces, options, result);
+    EXPECT_EQ(moved, rounds ? 1u : 0u);
+    EXPECT_EQ(result.moved_teeth, moved);
+    EXPECT_EQ(result.teeth, rounds ? 1u : 0u);
+    EXPECT_EQ(result.teeth_given_back, 0u);
+    EXPECT_NEAR(spike.seam_length(), rounds ? 4.0 : 3 + 2 * std::sqrt(1.25), 1e-12);
+    const Pattern_check check = check_patterns(spike.mesh, spike.seams, spike.seam_vertices, spike.pieces);
+    EXPECT_EQ(check.flipped_faces, 0u);
+    EXPECT_EQ(check.self_overlapping_pieces, 0u);
+    EXPECT_LE(check.worst_seam_mismatch, options.max_mismatch);
+    if (rounds) EXPECT_LE(result.worst_mismatch_after, options.max_mismatch);
+  }
+}
+
 // A layout 15 % too large every way (each face 32 % too large, over 2h): reuse_layout() does
 // not relax it by default, and with re-weighting rounds relaxes it on to one that passes.
 TEST(LayoutReuse, ALayoutFarPastHIsRelaxedOnlyWhenAskedToGoOnUntilItPasses) {

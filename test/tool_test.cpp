@@ -277,6 +277,10 @@ TEST(Tool, FullRunWritesATrueSizeSewingSheet) {
   // The scraps' unions leave pairs worth dividing anew, and their seams follow.
   EXPECT_GT(finished["reshaped_pairs"].get<int>(), 0);
   EXPECT_EQ(finished["reshapes_given_back"].get<int>(), 0);
+  // Teeth and fans are left at the end, most move across, and the seams still agree.
+  EXPECT_GT(finished["moved_teeth"].get<int>(), 0);
+  EXPECT_LE(finished["moved_teeth"].get<int>(), finished["teeth"].get<int>());
+  EXPECT_EQ(finished["teeth_given_back"].get<int>(), 0);
   const auto& necks = report["neck_splitting"];
   // Each cut is made while a piece is tried.
   EXPECT_LE(necks["cuts"].get<int>() + necks["parts_given_to_a_neighbour"].get<int>(), necks["pieces_tried"].get<int>());
@@ -337,13 +341,15 @@ TEST(Tool, FullRunWritesATrueSizeSewingSheet) {
 }
 
 // The shape options reach the stages: without a shape budget or floor and with the paper's
-// isoline splits, removal refuses nothing for its shape.
+// isoline splits, removal refuses nothing for its shape; with --final-teeth false, no teeth
+// are looked for at the end.
 TEST(Tool, ShapeOptionsReachTheStages) {
   Temporary_directory dir;
   const std::string out = dir.file("toy");
   const Tool_run r = run_tool(test::data_path("elephant.off") + " -o " + out +
                                   " --size 30cm --split isoline --darts 0 --shape-budget inf --min-solidity 0"
-                                  " --max-outline-ratio inf --strategy smallest --reshape-rounds 0 -q",
+                                  " --max-outline-ratio inf --strategy smallest --reshape-rounds 0"
+                                  " --final-teeth false -q",
                               dir);
   ASSERT_EQ(r.status, 0) << r.err;
   const auto report = nlohmann::json::parse(read_file(out + "/report.json"));
@@ -355,6 +361,8 @@ TEST(Tool, ShapeOptionsReachTheStages) {
   EXPECT_EQ(report["seam_removal"]["reshaped_pairs"], 0);
   EXPECT_EQ(report["final_flattening"]["reshaped_pairs"], 0);
   EXPECT_EQ(report["final_flattening"]["reshapes_given_back"], 0);
+  EXPECT_EQ(report["final_flattening"]["teeth"], 0);
+  EXPECT_EQ(report["final_flattening"]["moved_teeth"], 0);
   EXPECT_TRUE(report["final_flattening"]["checks"]["passed"].get<bool>());
 }
 

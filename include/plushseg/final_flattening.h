@@ -17,6 +17,7 @@
 #include <plushseg/internal/parallel.h>
 #include <plushseg/internal/seam_overlay.h>
 #include <plushseg/local_seams.h>
+#include <plushseg/outline_teeth.h>
 #include <plushseg/patch_view.h>
 #include <plushseg/seam_graph.h>
 #include <plushseg/seam_removal.h>
@@ -83,6 +84,20 @@ struct Final_flattening_options {
   /// reshape_final_pieces(): rounds in which two neighbours are divided anew where that leaves
   /// better shapes, as seam removal does (Seam_removal_options::reshape_rounds; 0: none).
   std::size_t reshape_rounds = Seam_removal_options().reshape_rounds;
+  /// move_final_outline_teeth(): the teeth still on the outlines at the end moved across, each
+  /// piece relaxed (at most `teeth_relax_iterations` per round) with this many re-weighting
+  /// rounds to a layout that passes (Outline_teeth_options::reweight_rounds); 0: the teeth
+  /// stay. The teeth stage after the straightening has no rounds, so as to leave removal's
+  /// pieces the slack the later stages need: with them there, the nine models end with 21
+  /// pieces more, and here with none more. 100 iterations instead of 30 move a quarter more
+  /// teeth on cow at 1.7 times this step's time.
+  std::size_t teeth_reweight_rounds = 4;
+  std::size_t teeth_relax_iterations = 30;
+  /// Outline_teeth_options::max_fan_faces and max_fan_angle there: the spikes of two or three
+  /// faces round one seam vertex move too, where their angle is under 120°. With any angle
+  /// below 180°, spot's step takes twice as long for a jaggedness of 1.027 instead of 1.030.
+  std::size_t teeth_fan_faces = 3;
+  double teeth_fan_angle = 2 * CGAL_PI / 3;
   /// Worker threads, one piece each (0: all available). Results do not depend on it.
   std::size_t threads = 0;
 };
@@ -109,6 +124,9 @@ struct Final_flattening_result {
   std::size_t reshaped_pairs = 0;
   /// Pairs reshaped but given back, as the seams could then not be equalised.
   std::size_t reshapes_given_back = 0;
+  /// move_final_outline_teeth(): teeth on the outlines at the end, those moved across, and
+  /// those moved but given back, as a seam's sides then disagreed by more than max_mismatch.
+  std::size_t teeth = 0, moved_teeth = 0, teeth_given_back = 0;
 };
 
 namespace internal {
@@ -575,6 +593,53 @@ std::size_t reshape_final_pieces(const Surface_mesh& mesh, Seam_edge_map seams, 
   saved.restore(mesh, seams, seam_vertices, pieces);
   result.reshapes_given_back = reshaped.reshaped_pairs;
   return 0;
+}
+
+/// The last step of finalize_flattening(): the teeth the outlines still have once the scraps
+/// are absorbed and the neighbours reshaped (the teeth stage after the straightening moves
+/// only those whose pieces pass as they are, or relaxed until their seam sides are at length;
+/// and the seam curves, the scraps' unions and the reshapes draw new outlines), moved across as
+/// move_outline_teeth() does, fans too, each piece relaxed on until it passes
+/// (Final_flattening_options::teeth_reweight_rounds), where the piece losing them does not
+/// become a scrap (small_piece_faces, Seam_removal_options::small_piece_area). Each side of
+/// each seam stays within Outline_teeth_options::max_run_error of its 3D length (or of what it
+/// had); where two sides still disagree by more than max_mismatch, every move is given back.
+/// Returns the teeth moved.
+template <class HardSeamMap>
+std::size_t move_final_outline_teeth(const Surface_mesh& mesh, Seam_edge_map seams, Seam_vertex_map seam_vertices,
+                                     HardSeamMap hard, std::vector<Flattened_patch>& pieces,
+                                     const Final_flattening_options& options, Final_flattening_result& result) {
+  if (options.teeth_reweight_rounds == 0 || pieces.size() < 2) return 0;
+  const internal::Saved_pieces saved(mesh, seams, pieces);
+  Outline_teeth_options teeth;
+  teeth.test = options.test;
+  teeth.relax_iterations = options.teeth_relax_iterations;
+  teeth.reweight_rounds = options.teeth_reweight_rounds;
+  // From further than 8h, a relaxation hardly ever passes (cow and dino: 4 of 55 tries, a
+  // fifth of this step's time).
+  teeth.relax_from = 8;
+  teeth.max_fan_faces = options.teeth_fan_faces;
+  teeth.max_fan_angle = options.teeth_fan_angle;
+  double total_area = 0;
+  for (const Flattened_patch& p : pieces) total_area += p.area;
+  teeth.keep_faces = options.small_piece_faces;
+  teeth.keep_area = internal::final_removal_options(options).small_piece_area * total_area;
+
+  const Outline_teeth_result moved = move_outline_teeth(mesh, seams, seam_vertices, hard, pieces, teeth);
+  result.teeth = moved.teeth;
+  if (moved.moved == 0) return 0;
+  const double worst =
+      internal::worst_seam_mismatch(mesh, seams, internal::boundary_lengths(mesh, seams, seam_vertices, pieces));
+  if (worst > options.max_mismatch) {
+    saved.restore(mesh, seams, seam_vertices, pieces);
+    result.teeth_given_back = moved.moved;
+    return 0;
+  }
+  result.worst_mismatch_after = worst;
+  result.worst_delta = 0;
+  for (const Flattened_patch& p : pieces) result.worst_delta = std::max(result.worst_delta, p.delta);
+  result.moved_teeth = moved.moved;
+  return moved.moved;
 }
 
 /// What the pieces a user will cut must be, checked on the final layouts: no flipped face, no

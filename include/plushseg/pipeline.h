@@ -274,9 +274,10 @@ PLUSHSEG_DECL Seam_curve_result smooth_piece_seams(Prepared_mesh& prepared, Stru
 
 /// Stage 10 after remove_unneeded_seams(): pieces relaxed, both sides of every seam brought to
 /// one length (splitting pieces that cannot follow, see finalize_pieces(), then merging the
-/// tiny pieces that leaves where the seams still agree, see absorb_small_final_pieces(), and
-/// dividing neighbours anew for shape, see reshape_final_pieces()), with the same tester and
-/// threshold. Updates "e:seam", "v:seam" and "f:patch".
+/// tiny pieces that leaves where the seams still agree, see absorb_small_final_pieces(),
+/// dividing neighbours anew for shape, see reshape_final_pieces(), and moving the teeth left
+/// across, see move_final_outline_teeth()), with the same tester and threshold. Updates
+/// "e:seam", "v:seam" and "f:patch".
 PLUSHSEG_DECL Final_flattening_result finalize_flattening(Prepared_mesh& prepared, Structural_seams& structural,
                                                    std::vector<Flattened_patch>& pieces,
                                                    const Developable_patch_options& patch_options,

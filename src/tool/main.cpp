@@ -68,6 +68,7 @@ struct Command_line {
   plushseg::Seam_removal_pipeline_options removal;
   plushseg::Piece_splitting_options splitting;
   bool split_necks = true;
+  bool final_teeth = true;
   std::string seam_curves = "smooth";
   std::string strategy = "compact";
   std::string split = "straight";
@@ -151,6 +152,10 @@ void add_options(CLI::App& app, Command_line& cl) {
                  "After seam removal, cut a branching piece at its neck where both parts keep "
                  "its layout and the shapes gain, the part cut off given to a neighbour where "
                  "their union passes (true/false)")
+      ->capture_default_str();
+  app.add_option("--final-teeth", cl.final_teeth,
+                 "At the end, move the triangles still sticking into a neighbour across, each "
+                 "piece relaxed until it passes (true/false)")
       ->capture_default_str();
   app.add_option("--seam-curves", cl.seam_curves,
                  "smooth: the seams between pieces re-traced as smooth curves across the faces, "
@@ -521,6 +526,7 @@ int run(Command_line& cl) {
     if (removal) final_options.min_piece_width = cl.removal.removal.min_piece_width;
     final_options.scrap_darts = cl.removal.removal.scrap_darts;
     final_options.reshape_rounds = cl.removal.removal.reshape_rounds;
+    if (!removal || !cl.final_teeth) final_options.teeth_reweight_rounds = 0;
     final_options.dissolve_scraps = cl.removal.removal.dissolve_scraps;
     finalized = plushseg::finalize_flattening(prepared, seams, pieces, cl.developable, final_options);
     patches = pieces.size();

@@ -256,6 +256,9 @@ Json final_flattening_json(const Final_flattening_result& r, const Pattern_check
   j["scraps_left_alone"] = r.scraps_left_alone;
   j["reshaped_pairs"] = r.reshaped_pairs;
   j["reshapes_given_back"] = r.reshapes_given_back;
+  j["teeth"] = r.teeth;
+  j["moved_teeth"] = r.moved_teeth;
+  j["teeth_given_back"] = r.teeth_given_back;
   // Checked on the layouts written, every run.
   j["checks"] = {{"flipped_faces", check.flipped_faces},
                  {"self_overlapping_pieces", check.self_overlapping_pieces},

@@ -500,6 +500,7 @@ PLUSHSEG_DECL Final_flattening_result finalize_flattening(Prepared_mesh& prepare
     Final_flattening_result r = finalize_pieces(mesh, m.seams, m.seam_vertices, m.weight, pieces, tester, options);
     absorb_small_final_pieces(mesh, m.seams, m.seam_vertices, m.hard, m.weight, pieces, tester, options, r);
     reshape_final_pieces(mesh, m.seams, m.seam_vertices, m.hard, m.weight, pieces, tester, options, r);
+    move_final_outline_teeth(mesh, m.seams, m.seam_vertices, m.hard, pieces, options, r);
     return r;
   });
   internal::label_faces_by_piece(mesh, pieces);
