@@ -674,10 +674,10 @@ struct After_removal {
   std::vector<Flattened_patch> pieces;
 };
 
-After_removal through_seam_removal(const char* mesh_file, const Seam_removal_pipeline_options& removal = {}) {
+After_removal through_seam_removal(const char* mesh_file, const Seam_removal_pipeline_options& removal = {},
+                                   const Developable_patch_options& options = {}) {
   After_removal r{load_mesh(test::data_path(mesh_file)), {}, {}};
   r.structural = generate_structural_seams(r.prepared);
-  const Developable_patch_options options;
   Local_seam_result developable = generate_developable_patches(r.prepared, r.structural, options);
   r.pieces = remove_unneeded_seams(r.prepared, r.structural, std::move(developable), options, removal).pieces;
   return r;
@@ -732,12 +732,14 @@ TEST(SeamStraightening, SameForAnyThreadCount) {
 // The elephant's pieces after removal and straightening, cut at their necks and finished:
 // more compact pieces, still a partition of discs that pass h with seams whose sides agree.
 TEST(PieceSplitting, TheElephantsPiecesGetCompactAndStayValid) {
-  // Seam removal and neck splitting as they were (no merges with darts, neck gain 0.005): on
-  // these pieces the final flattening below meets the scraps it must leave alone, which it is
-  // checked on.
+  // Local seams, seam removal and neck splitting as they were (three darts a patch, no merges
+  // with darts, neck gain 0.005): on these pieces the final flattening below meets the scraps
+  // it must leave alone, which it is checked on.
   Seam_removal_pipeline_options removal;
   removal.removal.merge_darts = 0;
-  After_removal elephant = through_seam_removal("elephant.off", removal);
+  Developable_patch_options three_darts;
+  three_darts.local.max_darts = 3;
+  After_removal elephant = through_seam_removal("elephant.off", removal, three_darts);
   Prepared_mesh& prepared = elephant.prepared;
   Structural_seams& structural = elephant.structural;
   std::vector<Flattened_patch>& pieces = elephant.pieces;

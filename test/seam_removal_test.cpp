@@ -148,9 +148,10 @@ TEST(SeamRemoval, RemovalNeverBreaksTheTesterOnADataMesh) {
 }
 
 // With remove_after_reshape, the pieces redrawn merge further: no more pieces than without,
-// every one still valid.
+// every one still valid. (On elephant: since patches take up to six darts, triceratops' reshaped
+// pieces merge no further.)
 TEST(SeamRemoval, ReshapedPiecesMergeFurtherWhenAsked) {
-  const Polygon_soup soup = read_polygon_soup_file(test::data_path("triceratops.off"));
+  const Polygon_soup soup = read_polygon_soup_file(test::data_path("elephant.off"));
   const Pipeline_run once = run_pipeline(prepare_mesh(soup));
   const Pipeline_run again = run_pipeline(prepare_mesh(soup), Strategy_kind::compact, 0, {}, false,
                                           Peel_direction::across, true);

@@ -67,8 +67,11 @@ struct Local_seam_options {
   /// Each is a shortest path from the interior vertex with the largest angle defect among the
   /// most distorted faces to the nearest boundary point. Measured (straight cuts, the whole
   /// pipeline): 0 / 1 / 3 darts gave 101 / 88 / 89 pieces on bear, 140 / 123 / 110 on
-  /// triceratops, 103 / 90 / 81 on elephant.
-  std::size_t max_darts = 3;
+  /// triceratops, 103 / 90 / 81 on elephant. With every later stage, over the nine models
+  /// of the README: 3 / 6 darts, 611 / 611 pieces, 46 / 38 scraps, mean solidity 0.831 /
+  /// 0.836, spiky surface 6.0 / 4.5 %: a patch that passes with more darts is not cut into
+  /// parts that removal cannot join again.
+  std::size_t max_darts = 6;
   /// A straight cut peels a piece of at most this share of the patch's area.
   double max_peel_share = 0.9;
   /// Each part of a split has at least this fraction of the faces (isolines, straight cuts).
