@@ -490,6 +490,34 @@ TEST(LocalSeams, EveryPieceOfADataMeshPassesAndIsADisc) {
   for (std::size_t k = 0; k < r.patches.size(); ++k) EXPECT_EQ(r2.patches[k].faces, r.patches[k].faces);
 }
 
+// Darts tried before a cut: each dart a patch passes with is a cut it is spared, so more darts
+// leave fewer patches (triceratops: 86 with three, 77 with six), each still passing and a disc.
+TEST(LocalSeams, MoreDartsLeaveFewerPatchesThatStillPass) {
+  auto patches_with = [](std::size_t darts) {
+    Prepared_mesh m = load_mesh(test::data_path("triceratops.off"));
+    Structural_seams structural = generate_structural_seams(m);
+    Developable_patch_options options;
+    options.local.max_darts = darts;
+    const Local_seam_result r = generate_developable_patches(m, structural, options);
+    const auto seams = m.mesh.property_map<Edge_index, bool>("e:seam").first;
+    const auto seam_vertices = m.mesh.property_map<Vertex_index, bool>("v:seam").first;
+    std::size_t faces = 0;
+    for (const Flattened_patch& p : r.patches) {
+      EXPECT_LE(p.delta, options.local.test.threshold);
+      EXPECT_EQ(p.flipped_faces, 0u);
+      EXPECT_TRUE(Patch_view(m.mesh, seams, seam_vertices, p.faces).is_disc());
+      faces += p.faces.size();
+    }
+    EXPECT_EQ(faces, m.mesh.number_of_faces());
+    if (darts > 0) EXPECT_GT(r.darts, 0u);
+    return r.patches.size();
+  };
+  EXPECT_EQ(Local_seam_options{}.max_darts, 6u);
+  const std::size_t none = patches_with(0), three = patches_with(3), six = patches_with(6);
+  EXPECT_LT(three, none);
+  EXPECT_LT(six, three);
+}
+
 namespace {
 
 // The edge between grid points (i, j) and (k, l) of a make_grid mesh with points (i, j, 0).
