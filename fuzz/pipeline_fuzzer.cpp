@@ -83,7 +83,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const plushseg::io::Pattern_sheet sheet = plushseg::io::make_pattern_sheet(prepared, pieces, sheet_options);
   PLUSHSEG_FUZZ_CHECK(plushseg::io::pieces_are_disjoint(sheet));
   if (std::getenv("PLUSHSEG_FUZZ_VERBOSE"))
-    std::fprintf(stderr, "%zu faces: %zu pieces, worst delta %.3f\n", mesh.number_of_faces(), pieces.size(),
-                 check.worst_delta);
+    std::fprintf(stderr, "%zu faces: %zu pieces, worst delta %.3f\n",
+                 static_cast<std::size_t>(mesh.number_of_faces()), pieces.size(), check.worst_delta);
   return 0;
 }
