@@ -7,6 +7,7 @@
 #include <plushseg/local_seams.h>
 #include <plushseg/patches.h>
 #include <plushseg/pipeline.h>
+#include <plushseg/seam_curves.h>
 
 #include <gtest/gtest.h>
 
@@ -962,6 +963,22 @@ TEST(SeamCurves, OnTriceratopsThePiecesStayValidAndTheSameForAnyThreadCount) {
   for (Vertex_index v : mesh.vertices()) added += input_vertex[v] == std::numeric_limits<std::size_t>::max();
   EXPECT_EQ(added, r1.added_vertices);
   for (Face_index f : mesh.faces()) EXPECT_LT(input_face[f], one.prepared.report.input_faces);
+  // The refinement made no needle: every face with a point the curves added has all its
+  // angles over 1° (issue 17), though the input has faces under 0.01°.
+  std::size_t refined = 0;
+  for (Face_index f : mesh.faces()) {
+    Point_3 corner[3];
+    int k = 0;
+    bool new_corner = false;
+    for (Vertex_index v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) {
+      new_corner = new_corner || input_vertex[v] == std::numeric_limits<std::size_t>::max();
+      corner[k++] = mesh.point(v);
+    }
+    if (!new_corner) continue;
+    ++refined;
+    EXPECT_GT(internal::smallest_angle(corner[0], corner[1], corner[2]), CGAL_PI / 180);
+  }
+  EXPECT_GT(refined, 0u);
   // The same for any thread count.
   EXPECT_EQ(r2.smoothed_curves, r1.smoothed_curves);
   EXPECT_EQ(r2.restored_pieces, r1.restored_pieces);
