@@ -7,7 +7,6 @@
 #include <plushseg/local_seams.h>
 #include <plushseg/patches.h>
 #include <plushseg/pipeline.h>
-#include <plushseg/seam_curves.h>
 
 #include <gtest/gtest.h>
 
@@ -967,16 +966,12 @@ TEST(SeamCurves, OnTriceratopsThePiecesStayValidAndTheSameForAnyThreadCount) {
   // angles over 1° (issue 17), though the input has faces under 0.01°.
   std::size_t refined = 0;
   for (Face_index f : mesh.faces()) {
-    Point_3 corner[3];
-    int k = 0;
     bool new_corner = false;
-    for (Vertex_index v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) {
+    for (Vertex_index v : CGAL::vertices_around_face(mesh.halfedge(f), mesh))
       new_corner = new_corner || input_vertex[v] == std::numeric_limits<std::size_t>::max();
-      corner[k++] = mesh.point(v);
-    }
     if (!new_corner) continue;
     ++refined;
-    EXPECT_GT(internal::smallest_angle(corner[0], corner[1], corner[2]), CGAL_PI / 180);
+    EXPECT_GT(test::smallest_face_angle(mesh, f), CGAL_PI / 180);
   }
   EXPECT_GT(refined, 0u);
   // The same for any thread count.

@@ -184,13 +184,6 @@ struct Labelled_sphere {
   }
 };
 
-double smallest_face_angle(const Surface_mesh& mesh, Face_index f) {
-  Point_3 p[3];
-  int i = 0;
-  for (Vertex_index v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) p[i++] = mesh.point(v);
-  return internal::smallest_angle(p[0], p[1], p[2]);
-}
-
 }  // namespace
 
 TEST(SeamCurves, AJaggedCircleBecomesTheCircle) {
@@ -236,7 +229,7 @@ TEST(SeamCurves, AJaggedCircleBecomesTheCircle) {
     const Kernel::Triangle_3 triangle(corner[0], corner[1], corner[2]);
     EXPECT_LT(CGAL::squared_distance(triangle, s.centroid(f)), 1e-20);
     if (static_cast<std::size_t>(f) >= s.input_faces || s.mesh.degree(f) != 3)
-      EXPECT_GT(smallest_face_angle(s.mesh, f), CGAL_PI / 180);
+      EXPECT_GT(test::smallest_face_angle(s.mesh, f), CGAL_PI / 180);
   }
 }
 
@@ -440,7 +433,7 @@ TEST(DartLines, AWanderingDartBecomesStraightAndComesBack) {
     if (cap.new_dart[e] == 0u) EXPECT_TRUE(cap.s.kept[e]) << e;
   // Pieces unchanged in number, both discs; no sliver made.
   for (std::size_t p = 0; p < 2; ++p) EXPECT_TRUE(cap.s.is_disc(p)) << p;
-  for (Face_index f : mesh.faces()) EXPECT_GT(smallest_face_angle(mesh, f), CGAL_PI / 180) << f;
+  for (Face_index f : mesh.faces()) EXPECT_GT(test::smallest_face_angle(mesh, f), CGAL_PI / 180) << f;
   // Given back: the old path (split where the line crossed it) is the dart again.
   restore_dart(mesh, cap.s.kept, cap.old_dart, cap.new_dart, 0);
   seams_from_labels(mesh, cap.s.piece, cap.s.kept, cap.s.seams, cap.s.seam_vertices);

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <plushseg/mesh_preparation.h>
+#include <plushseg/seam_curves.h>
 #include <plushseg/types.h>
 
 #include <CGAL/boost/graph/generators.h>
@@ -259,6 +260,14 @@ inline std::string off_text(const Polygon_soup& soup) {
     out << '\n';
   }
   return out.str();
+}
+
+/// The smallest angle of triangle `f`, in radians.
+inline double smallest_face_angle(const Surface_mesh& mesh, Face_index f) {
+  Point_3 p[3];
+  int i = 0;
+  for (Vertex_index v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) p[i++] = mesh.point(v);
+  return internal::smallest_angle(p[0], p[1], p[2]);
 }
 
 }  // namespace plushseg::test
