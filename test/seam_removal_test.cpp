@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <functional>
 #include <limits>
 #include <map>
@@ -708,6 +709,21 @@ TEST(SeamRemoval, AScrapNoNeighbourTakesIsCutAnewWithOne) {
     EXPECT_EQ(result.recut_small, recut ? 1u : 0u);
     const std::vector<Flattened_patch> pieces = state.take_pieces();
     ASSERT_EQ(pieces.size(), 2u);
+    // Left, the strip is reported with what stopped its union: a flat union within h that the
+    // tester refuses for its own rule (more than 100 faces), and the neighbour across the seam.
+    ASSERT_EQ(result.scraps_left.size(), recut ? 0u : 1u);
+    if (!recut) {
+      const Scrap_left& left = result.scraps_left.front();
+      EXPECT_EQ(left.obstacle, Scrap_obstacle::tester_rule);
+      EXPECT_STREQ(obstacle_name(left.obstacle), "tester's rule");
+      EXPECT_LE(left.delta, options.test.threshold);
+      const Flattened_patch& strip = pieces[0].faces.size() < pieces[1].faces.size() ? pieces[0] : pieces[1];
+      const Flattened_patch& rest = &strip == &pieces[0] ? pieces[1] : pieces[0];
+      EXPECT_EQ(left.faces.size(), 16u);
+      for (Face_index f : left.faces)
+        EXPECT_NE(std::find(strip.faces.begin(), strip.faces.end(), f), strip.faces.end());
+      EXPECT_NE(std::find(rest.faces.begin(), rest.faces.end(), left.neighbour_face), rest.faces.end());
+    }
     std::size_t faces = 0;
     for (const Flattened_patch& p : pieces) {
       ASSERT_TRUE(grid.laid_out_within(p, options.test));
@@ -874,6 +890,15 @@ TEST(SeamRemoval, AScrapOnAConePointIsAbsorbedWithADart) {
     internal::absorb_small_pieces(state, Mean_unnaturalness{}, options, result);
     EXPECT_EQ(result.absorbed_small + result.dissolved_small, 0u);
     EXPECT_EQ(result.darted_small, darts > 0 ? 1u : 0u);
+    // Without darts the scrap stays, its union over h (the apex inside).
+    ASSERT_EQ(result.scraps_left.size(), darts > 0 ? 0u : 1u);
+    if (darts == 0) {
+      const Scrap_left& left = result.scraps_left.front();
+      EXPECT_EQ(left.obstacle, Scrap_obstacle::area_change);
+      EXPECT_GT(left.delta, options.test.threshold);
+      EXPECT_NE(left.neighbour_face, Surface_mesh::null_face());
+      EXPECT_EQ(std::find(left.faces.begin(), left.faces.end(), left.neighbour_face), left.faces.end());
+    }
     const std::vector<Flattened_patch> pieces = state.take_pieces();
     ASSERT_EQ(pieces.size(), darts > 0 ? 2u : 3u);
     for (const Flattened_patch& p : pieces) EXPECT_TRUE(cone.laid_out_within(p, options.test));

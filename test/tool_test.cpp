@@ -384,6 +384,30 @@ TEST(Tool, SmoothSeamCurvesRefineTheMeshAndTheOutputsFollow) {
   EXPECT_LE(curves["darts_given_back"].get<std::size_t>(), curves["straight_darts"].get<std::size_t>());
   EXPECT_TRUE(report["final_flattening"]["checks"]["passed"].get<bool>());
   EXPECT_LE(report["pieces"]["worst_delta"].get<double>(), 0.05);
+  // Every scrap left (under 10 faces or 0.5 % of the surface) is listed once, with what
+  // stopped the union nearest to taking it: over h, or within h and refused for another reason.
+  const auto& scraps = report["final_flattening"]["scraps_left"];
+  ASSERT_TRUE(scraps.is_array());
+  std::set<std::size_t> listed;
+  for (const auto& s : scraps) {
+    const std::size_t piece = s["piece"];
+    EXPECT_TRUE(listed.insert(piece).second) << piece;
+    const std::string obstacle = s["obstacle"];
+    const std::set<std::string> known{"area change", "self-overlap", "flipped faces", "tester's rule",
+                                      "shape",       "seam lengths", "no union"};
+    EXPECT_TRUE(known.count(obstacle)) << obstacle;
+    if (!s["nearest_union_delta"].is_null()) {
+      const double delta = s["nearest_union_delta"];
+      if (obstacle == "area change") EXPECT_GT(delta, 0.05);
+      else EXPECT_LE(delta, 0.05) << obstacle;
+    }
+    if (!s["neighbour"].is_null()) EXPECT_NE(s["neighbour"].get<std::size_t>(), piece);
+  }
+  double total_area = 0;
+  for (const auto& p : report["pieces"]["list"]) total_area += p["area"].get<double>();
+  for (const auto& p : report["pieces"]["list"])  // at 30 cm today: the horn tips and toes
+    if (p["faces"].get<std::size_t>() < 10 || p["area"].get<double>() < 0.005 * total_area)
+      EXPECT_TRUE(listed.count(p["piece"].get<std::size_t>())) << p["piece"];
   // patterns.obj: the input's vertices first, in input order, then the ones the curves added.
   const Polygon_soup input = read_polygon_soup_file(test::data_path("triceratops.off"));
   std::istringstream lines(read_file(out + "/patterns.obj"));

@@ -27,6 +27,7 @@
 #include <deque>
 #include <limits>
 #include <numeric>
+#include <set>
 #include <vector>
 
 namespace plushseg {
@@ -120,6 +121,9 @@ struct Final_flattening_result {
   std::size_t absorption_rounds = 0;  ///< passes of the final scrap absorption (0: no scraps)
   /// Scraps whose merge could not follow its seams, left as they were in the last pass.
   std::size_t scraps_left_alone = 0;
+  /// absorb_small_final_pieces(): the scraps (and narrow pieces) it left, each named by one of
+  /// its faces, with what stopped its nearest union (Scrap_left).
+  std::vector<Scrap_left> scraps_left;
   /// Neighbours divided anew for shape at the end (reshape_final_pieces()).
   std::size_t reshaped_pairs = 0;
   /// Pairs reshaped but given back, as the seams could then not be equalised.
@@ -498,6 +502,7 @@ std::size_t absorb_small_final_pieces(const Surface_mesh& mesh, Seam_edge_map se
     internal::absorb_small_pieces(state, Mean_unnaturalness{}, removal, merged, left_alone, follows);
     pieces = state.take_pieces();
     sort_pieces(pieces);
+    result.scraps_left = merged.scraps_left;
     const std::size_t changed = merged.absorbed_small + merged.recut_small + merged.darted_small + merged.dissolved_small;
     if (changed == 0) break;
     const Final_flattening_result again = equalize_seam_lengths(mesh, seams, seam_vertices, pieces, options);
@@ -550,6 +555,16 @@ std::size_t absorb_small_final_pieces(const Surface_mesh& mesh, Seam_edge_map se
     if (left_alone.size() == left_before) break;  // nothing to leave out: give up
   }
   restore();
+  // Every scrap is back; those the last pass had absorbed could not follow their seams.
+  std::set<Face_index> listed;
+  for (const Scrap_left& left : result.scraps_left) listed.insert(left.faces.begin(), left.faces.end());
+  for (const Flattened_patch& p : pieces)
+    if (is_scrap(p) && std::none_of(p.faces.begin(), p.faces.end(), [&](Face_index f) { return listed.count(f); })) {
+      Scrap_left left;
+      left.faces = p.faces;
+      left.obstacle = Scrap_obstacle::seam_lengths;
+      result.scraps_left.push_back(left);
+    }
   return 0;
 }
 

@@ -161,8 +161,47 @@ struct Seam_removal_options {
   bool remove_after_reshape = false;
 };
 
+/// What keeps a scrap on the sheet: what stopped its union with the neighbour that came
+/// nearest to taking it whole (absorb_small_pieces()).
+enum class Scrap_obstacle {
+  area_change,    ///< every union's δ is over h (Scrap_left::delta: the lowest, or a lower bound)
+  self_overlap,   ///< a union within h whose layout's outline crosses or touches itself
+  flipped_faces,  ///< a union within h whose layout flips a face
+  tester_rule,    ///< a union within h that the tester refuses for a rule of its own
+  shape,          ///< a union that passes but is refused for its shape (a narrow piece's rule)
+  seam_lengths,   ///< a union that passes but whose seam sides equalising cannot pull to length
+  no_union        ///< no neighbour whose union with it is a disc (or only hard seams between)
+};
+
+/// The name report.json gives an obstacle ("area change", "self-overlap", ...).
+inline const char* obstacle_name(Scrap_obstacle o) {
+  switch (o) {
+    case Scrap_obstacle::area_change: return "area change";
+    case Scrap_obstacle::self_overlap: return "self-overlap";
+    case Scrap_obstacle::flipped_faces: return "flipped faces";
+    case Scrap_obstacle::tester_rule: return "tester's rule";
+    case Scrap_obstacle::shape: return "shape";
+    case Scrap_obstacle::seam_lengths: return "seam lengths";
+    case Scrap_obstacle::no_union: return "no union";
+  }
+  return "";
+}
+
+/// A scrap (or narrow piece) still there after absorb_small_pieces(), by its faces, and its
+/// nearest union: what stopped it, its δ, and a face of that neighbour along their seam.
+struct Scrap_left {
+  std::vector<Face_index> faces;
+  Scrap_obstacle obstacle = Scrap_obstacle::no_union;
+  /// The nearest union's δ; infinity where none was flattened (no union, or seam lengths
+  /// judged in an earlier pass).
+  double delta = std::numeric_limits<double>::infinity();
+  Face_index neighbour_face;  ///< null_face() with no union
+};
+
 struct Seam_removal_result {
   std::vector<Flattened_patch> pieces;
+  /// The scraps the last absorption left, each with what stopped it (absorb_small_pieces()).
+  std::vector<Scrap_left> scraps_left;
   std::size_t segments_before = 0;
   std::size_t segments_after = 0;
   std::size_t hard_segments = 0;
@@ -1006,6 +1045,7 @@ class Removal_state {
   }
   bool alive(int p) const { return alive_[p] != 0; }
   std::size_t pieces() const { return pieces_.size(); }
+  const Surface_mesh& mesh() const { return mesh_; }
   const Flattened_patch& piece(int p) const { return pieces_[p]; }
   std::vector<Flattened_patch> take_pieces() {
     std::vector<Flattened_patch> out;
@@ -1268,6 +1308,14 @@ void absorb_small_pieces(State& state, const Importance& importance,
                          const std::function<bool(const Patch_view&, const Flattened_patch&)>& follows = {}) {
   std::set<std::pair<int, std::size_t>> tried;  // (piece, version)
   for (int p : left_alone) tried.insert({p, 0});
+  // Per scrap tried and left: the nearest union's obstacle, δ and neighbour; and its version.
+  std::map<int, std::pair<std::size_t, Scrap_left>> obstacles;
+  for (int p : left_alone) {
+    Scrap_left left;
+    left.faces = state.piece(p).faces;
+    left.obstacle = Scrap_obstacle::seam_lengths;
+    obstacles[p] = {0, left};
+  }
   auto scrap_by_size = [&](int p) {
     return state.piece(p).faces.size() < options.small_piece_faces ||
            state.piece(p).area < options.small_piece_area * state.total_area();
@@ -1348,11 +1396,37 @@ void absorb_small_pieces(State& state, const Importance& importance,
         rule.absorbs_scrap = false;
         return !state.refuses_shape(rule, shape, 0.0, std::numeric_limits<double>::infinity());
       };
+      // What stopped each union, for a scrap that stays (Scrap_left), and its δ where one was
+      // measured or bounded.
+      std::vector<Scrap_obstacle> stopped(merges.size(), Scrap_obstacle::no_union);
+      std::vector<double> measured(merges.size(), std::numeric_limits<double>::infinity());
+      for (std::size_t k = 0; k < merges.size(); ++k) {
+        const Removal_evaluation& ev = evaluations[k];
+        if (ev.flattened || ev.early_reject) measured[k] = ev.delta;
+        if (ev.flattened && !ev.passes) {
+          // The cold retry's result says why a layout within h failed, where there was one.
+          const Developability_result& why = ev.cold_failure.uv.empty() ? ev.failure : ev.cold_failure;
+          stopped[k] = ev.delta > options.test.threshold ? Scrap_obstacle::area_change
+                       : why.boundary_overlaps > 0       ? Scrap_obstacle::self_overlap
+                       : why.flipped_faces > 0           ? Scrap_obstacle::flipped_faces
+                                                         : Scrap_obstacle::tester_rule;
+        } else if (ev.early_reject || ev.contains_failure) {
+          stopped[k] = Scrap_obstacle::area_change;
+        } else if (ev.shape_refused) {
+          stopped[k] = Scrap_obstacle::shape;
+        }
+      }
       for (std::size_t k : passing) {
         const int q = merges[k].first;
-        if (!shape_passes(q, evaluations[k].shape)) continue;
-        if (follows && !follows(state.merged_view(*merges[k].second, std::min(p, q), std::max(p, q)), evaluations[k].piece))
+        if (!shape_passes(q, evaluations[k].shape)) {
+          stopped[k] = Scrap_obstacle::shape;
           continue;
+        }
+        if (follows &&
+            !follows(state.merged_view(*merges[k].second, std::min(p, q), std::max(p, q)), evaluations[k].piece)) {
+          stopped[k] = Scrap_obstacle::seam_lengths;
+          continue;
+        }
         best = q;
         best_edges = merges[k].second;
         best_ev = std::move(evaluations[k]);
@@ -1363,6 +1437,37 @@ void absorb_small_pieces(State& state, const Importance& importance,
         ++result.absorbed_small;
         merged = true;
         continue;
+      }
+      {  // the nearest union: one that passed, then one within h, then the lowest δ
+        auto rank = [&](std::size_t k) {
+          switch (stopped[k]) {
+            case Scrap_obstacle::shape: return evaluations[k].passes ? 0 : 2;  // else refused untested
+            case Scrap_obstacle::seam_lengths: return 0;
+            case Scrap_obstacle::self_overlap:
+            case Scrap_obstacle::flipped_faces:
+            case Scrap_obstacle::tester_rule: return 1;
+            case Scrap_obstacle::area_change: return 2;
+            case Scrap_obstacle::no_union: return 3;
+          }
+          return 3;
+        };
+        Scrap_left left;
+        left.faces = state.piece(p).faces;
+        std::size_t nearest = merges.size();
+        for (std::size_t k = 0; k < merges.size(); ++k)
+          if (nearest == merges.size() || rank(k) < rank(nearest) ||
+              (rank(k) == rank(nearest) && measured[k] < measured[nearest]))
+            nearest = k;
+        if (nearest < merges.size() && stopped[nearest] != Scrap_obstacle::no_union) {
+          left.obstacle = stopped[nearest];
+          left.delta = measured[nearest];
+          // The neighbour's face across their seam, which the later steps leave where it is.
+          const Surface_mesh& mesh = state.mesh();
+          const Halfedge_index h = mesh.halfedge(merges[nearest].second->front());
+          const bool own = std::find(left.faces.begin(), left.faces.end(), mesh.face(h)) != left.faces.end();
+          left.neighbour_face = own ? mesh.face(mesh.opposite(h)) : mesh.face(h);
+        }
+        obstacles[p] = {state.version(p), left};
       }
       if (options.dissolve_scraps) {
         // No neighbour takes all of it: perhaps each takes its side.
@@ -1428,7 +1533,13 @@ void absorb_small_pieces(State& state, const Importance& importance,
       ++result.recut_small;
       merged = true;
     }
-    if (!merged) return;
+    if (!merged) break;
+  }
+  result.scraps_left.clear();  // every scrap left, as it was last tried
+  for (int p = 0; p < static_cast<int>(state.pieces()); ++p) {
+    const auto o = obstacles.find(p);
+    if (state.alive(p) && small(p) && o != obstacles.end() && o->second.first == state.version(p))
+      result.scraps_left.push_back(o->second.second);
   }
 }
 

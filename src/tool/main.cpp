@@ -617,7 +617,7 @@ int run(Command_line& cl) {
       report["neck_splitting"] = plushseg::tool::piece_splitting_json(necks);
     }
     if (removal && cl.seam_curves == "smooth") report["seam_curves"] = plushseg::tool::seam_curves_json(curves);
-    report["final_flattening"] = plushseg::tool::final_flattening_json(finalized, check);
+    report["final_flattening"] = plushseg::tool::final_flattening_json(finalized, check, pieces);
     const plushseg::tool::Piece_units units{millimetres_per_working_unit, sheet_options.allowance};
     report["pieces"] = plushseg::tool::pieces_json(pieces, measures, check, cl.developable, units);
     report["sheet"] = plushseg::tool::sheet_json(sheet, sheet_options, page, pdf_pages);

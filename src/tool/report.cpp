@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "report.h"
 
+#include <algorithm>
 #include <cmath>
+#include <map>
+#include <set>
 
 namespace plushseg::tool {
 
@@ -240,7 +243,8 @@ Json seam_straightening_json(const Seam_straightening_result& r) {
   return j;
 }
 
-Json final_flattening_json(const Final_flattening_result& r, const Pattern_check& check) {
+Json final_flattening_json(const Final_flattening_result& r, const Pattern_check& check,
+                           const std::vector<Flattened_patch>& pieces) {
   Json j;
   j["worst_seam_mismatch_before"] = r.worst_mismatch_before;
   j["split_rounds"] = r.split_rounds;
@@ -259,6 +263,31 @@ Json final_flattening_json(const Final_flattening_result& r, const Pattern_check
   j["teeth"] = r.teeth;
   j["moved_teeth"] = r.moved_teeth;
   j["teeth_given_back"] = r.teeth_given_back;
+  // The scraps left, each once, and what stopped the union that came nearest to taking it.
+  std::map<Face_index, std::size_t> piece_of;
+  for (std::size_t k = 0; k < pieces.size(); ++k)
+    for (Face_index f : pieces[k].faces) piece_of[f] = k;
+  Json scraps = Json::array();
+  std::set<std::size_t> listed;
+  for (const Scrap_left& left : r.scraps_left) {
+    // The piece that holds most of the scrap's faces (the final steps may move a few).
+    std::map<std::size_t, std::size_t> held;
+    for (Face_index f : left.faces)
+      if (const auto k = piece_of.find(f); k != piece_of.end()) ++held[k->second];
+    if (held.empty()) continue;
+    const auto most = [](const auto& a, const auto& b) { return a.second < b.second; };
+    const std::size_t piece = std::max_element(held.begin(), held.end(), most)->first;
+    if (!listed.insert(piece).second) continue;
+    const auto neighbour = piece_of.find(left.neighbour_face);
+    Json s;
+    s["piece"] = piece;
+    s["obstacle"] = obstacle_name(left.obstacle);
+    s["nearest_union_delta"] = std::isfinite(left.delta) ? Json(left.delta) : Json(nullptr);
+    const bool other = neighbour != piece_of.end() && neighbour->second != piece;
+    s["neighbour"] = other ? Json(neighbour->second) : Json(nullptr);
+    scraps.push_back(s);
+  }
+  j["scraps_left"] = scraps;
   // Checked on the layouts written, every run.
   j["checks"] = {{"flipped_faces", check.flipped_faces},
                  {"self_overlapping_pieces", check.self_overlapping_pieces},

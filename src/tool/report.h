@@ -50,8 +50,10 @@ Json outline_teeth_json(const Outline_teeth_result& result);
 /// off given to a neighbour, flattenings, and the seam length added.
 Json piece_splitting_json(const Piece_splitting_result& result);
 Json seam_curves_json(const Seam_curve_result& result);
-/// The final flattening: what it did, and the checks every run makes on the written layouts.
-Json final_flattening_json(const Final_flattening_result& result, const Pattern_check& check);
+/// The final flattening: what it did, the scraps it left (by their index in `pieces`) with what
+/// stopped each one's nearest union, and the checks every run makes on the written layouts.
+Json final_flattening_json(const Final_flattening_result& result, const Pattern_check& check,
+                           const std::vector<Flattened_patch>& pieces);
 /// The sewing sheet: units, scale, allowance, size, pages, pieces with their cut counts.
 Json sheet_json(const io::Pattern_sheet& sheet, const io::Sheet_options& options, const io::Page_format& page,
                 std::size_t pages);
