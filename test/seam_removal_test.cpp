@@ -23,6 +23,7 @@ namespace {
 
 struct Pipeline_run {
   Prepared_mesh prepared;
+  Structural_seams structural;
   Seam_removal_result removal;
   std::size_t local_pieces = 0;
   std::size_t local_tests = 0;
@@ -58,6 +59,7 @@ Pipeline_run run_pipeline(Prepared_mesh prepared, Strategy_kind strategy = Strat
   options.removal.threads = threads;
   options.removal.remove_after_reshape = remove_after_reshape;
   r.removal = remove_unneeded_seams(r.prepared, s, std::move(local), patch_options, options);
+  r.structural = std::move(s);
   return r;
 }
 
@@ -160,6 +162,30 @@ TEST(SeamRemoval, ReshapedPiecesMergeFurtherWhenAsked) {
   EXPECT_GE(again.removal.reshaped_pairs, once.removal.reshaped_pairs);
   EXPECT_GT(again.removal.removed_segments, once.removal.removed_segments);
   EXPECT_LE(again.removal.pieces.size(), once.removal.pieces.size());
+}
+
+// A scrap that meets a neighbour along two runs of seam (wedged round the pieces between them)
+// merges across one run only, the other left a slit; the final absorption tries those merges
+// with darts too (Final_flattening_options::scrap_darts_across_runs). On cow: 4 more scraps
+// darted in at 30 cm in the tool.
+TEST(FinalFlattening, ScrapDartsAreTriedAcrossOneOfSeveralRuns) {
+  const Polygon_soup soup = read_polygon_soup_file(test::data_path("cow.off"));
+  Pipeline_run plain = run_pipeline(prepare_mesh(soup));
+  Pipeline_run across = run_pipeline(prepare_mesh(soup));
+  const Developable_patch_options options;
+  Final_flattening_options off;
+  off.scrap_darts_across_runs = false;
+  EXPECT_TRUE(Final_flattening_options().scrap_darts_across_runs);
+  EXPECT_FALSE(Seam_removal_options().scrap_darts_across_runs);
+  const Final_flattening_result a =
+      finalize_flattening(plain.prepared, plain.structural, plain.removal.pieces, options, off);
+  const Final_flattening_result b =
+      finalize_flattening(across.prepared, across.structural, across.removal.pieces, options);
+  EXPECT_GT(b.darted_small, a.darted_small);
+  EXPECT_LT(across.removal.pieces.size(), plain.removal.pieces.size());
+  EXPECT_LE(b.worst_delta, options.local.test.threshold);
+  EXPECT_LE(b.worst_mismatch_after, Final_flattening_options().max_mismatch);
+  expect_valid_pieces(across);
 }
 
 // A mesh cut into pieces by a label per face (seams where the label changes, and `extra`),

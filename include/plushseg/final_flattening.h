@@ -77,6 +77,11 @@ struct Final_flattening_options {
   double min_piece_width = 0;
   /// Darts with which a scrap may be absorbed (Seam_removal_options::scrap_darts).
   std::size_t scrap_darts = Seam_removal_options().scrap_darts;
+  /// Seam_removal_options::scrap_darts_across_runs, on here: the merges across one of several
+  /// runs of seam a scrap shares with a neighbour are tried with darts too (the nine models at
+  /// 30 cm: 599 pieces and 28 scraps instead of 611 and 38; armadillo 136 and 42 instead of 134
+  /// and 40).
+  bool scrap_darts_across_runs = true;
   /// Whether a scrap may be shared out among its neighbours (Seam_removal_options::dissolve_scraps).
   bool dissolve_scraps = Seam_removal_options().dissolve_scraps;
   /// absorb_small_final_pieces(): how many times the scraps are absorbed, each time leaving
@@ -418,6 +423,7 @@ inline Seam_removal_options final_removal_options(const Final_flattening_options
   removal.small_piece_faces = options.small_piece_faces;
   removal.min_piece_width = options.min_piece_width;
   removal.scrap_darts = options.scrap_darts;
+  removal.scrap_darts_across_runs = options.scrap_darts_across_runs;
   removal.dissolve_scraps = options.dissolve_scraps;
   removal.reshape_rounds = options.reshape_rounds;
   removal.threads = options.threads;

@@ -118,6 +118,13 @@ struct Seam_removal_options {
   /// before recut_scraps, as it leaves one piece fewer. Measured with the whole pipeline
   /// (pieces, triceratops / dino / cow): 0 darts 73 / 89 / 71, 1: 76 / 89 / 69, 2: 68 / 84 / 66.
   std::size_t scrap_darts = 2;
+  /// Whether those darts are tried on the merges across one of several runs of seam that a
+  /// scrap shares with a neighbour too (the union across all of them is no disc). Off here, on
+  /// in the final absorption (Final_flattening_options::scrap_darts_across_runs): there the
+  /// nine models at 30 cm end with 599 pieces and 28 scraps instead of 611 and 38; in seam
+  /// removal as well, with 605 and 27, but spot's darted scrap leaves a piece whose seams
+  /// cannot be equalised and is split, 55 → 60 pieces.
+  bool scrap_darts_across_runs = false;
   /// A merge of two pieces (compact and smallest strategies) that fails may still pass with
   /// darts: the union slit from its outline into the cone points the merge put inside it
   /// (internal::dart_patch()), up to this many darts (0: none), where the darted piece's shape
@@ -1490,24 +1497,27 @@ void absorb_small_pieces(State& state, const Importance& importance,
         // No neighbour takes it as it is: perhaps one does with a dart or two.
         Local_seam_options darting = local;
         darting.max_darts = options.scrap_darts;
-        std::vector<Removal_evaluation> darted(neighbours.size());
-        parallel_for_index(neighbours.size(), options.threads, [&](std::size_t k) {
-          const int q = neighbours[k].first;
-          darted[k] = state.evaluate_with_darts(*neighbours[k].second, std::min(p, q), std::max(p, q), darting,
+        // Where asked, the merges across one of several runs of seam too.
+        const std::size_t dart_merges = options.scrap_darts_across_runs ? merges.size() : neighbours.size();
+        std::vector<Removal_evaluation> darted(dart_merges);
+        parallel_for_index(dart_merges, options.threads, [&](std::size_t k) {
+          const int q = merges[k].first;
+          darted[k] = state.evaluate_with_darts(*merges[k].second, std::min(p, q), std::max(p, q), darting,
                                                 evaluations[k].cold_failure);
         });
-        for (std::size_t k = 0; k < neighbours.size(); ++k) {
+        for (std::size_t k = 0; k < dart_merges; ++k) {
           Removal_evaluation& ev = darted[k];
           result.tests += ev.dart_tests;
-          if (ev.passes && shape_passes(neighbours[k].first, ev.shape) &&
+          if (ev.passes && shape_passes(merges[k].first, ev.shape) &&
               (best < 0 || ev.defect_change < best_ev.defect_change ||
                (ev.defect_change == best_ev.defect_change && ev.delta < best_ev.delta))) {
-            best = neighbours[k].first;
+            best = merges[k].first;
+            best_edges = merges[k].second;
             best_ev = std::move(ev);
           }
         }
         if (best >= 0) {
-          state.apply(shared[best], std::min(p, best), std::max(p, best), std::move(best_ev));
+          state.apply(*best_edges, std::min(p, best), std::max(p, best), std::move(best_ev));
           ++result.darted_small;
           merged = true;
           continue;
