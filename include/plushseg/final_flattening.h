@@ -126,8 +126,8 @@ struct Final_flattening_result {
   std::size_t absorption_rounds = 0;  ///< passes of the final scrap absorption (0: no scraps)
   /// Scraps whose merge could not follow its seams, left as they were in the last pass.
   std::size_t scraps_left_alone = 0;
-  /// absorb_small_final_pieces(): the scraps (and narrow pieces) it left, each named by one of
-  /// its faces, with what stopped its nearest union (Scrap_left).
+  /// absorb_small_final_pieces(): the scraps (and narrow pieces) it left, each by its faces,
+  /// with what stopped its nearest union (Scrap_left).
   std::vector<Scrap_left> scraps_left;
   /// Neighbours divided anew for shape at the end (reshape_final_pieces()).
   std::size_t reshaped_pairs = 0;

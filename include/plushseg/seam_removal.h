@@ -1300,6 +1300,62 @@ void greedy_pass(State& state, const Importance& importance,
   });
 }
 
+// What stopped a scrap's union with a neighbour, as evaluated (Scrap_obstacle); a union that
+// passed is judged by the caller (shape, seam lengths).
+inline Scrap_obstacle failed_union_obstacle(const Removal_evaluation& ev, double threshold) {
+  if (ev.flattened && !ev.passes) {
+    // The cold retry's result says why a layout within h failed, where there was one.
+    const Developability_result& why = ev.cold_failure.uv.empty() ? ev.failure : ev.cold_failure;
+    return ev.delta > threshold           ? Scrap_obstacle::area_change
+           : why.boundary_overlaps > 0    ? Scrap_obstacle::self_overlap
+           : why.flipped_faces > 0        ? Scrap_obstacle::flipped_faces
+                                          : Scrap_obstacle::tester_rule;
+  }
+  if (ev.early_reject || ev.contains_failure) return Scrap_obstacle::area_change;
+  if (ev.shape_refused) return Scrap_obstacle::shape;
+  return Scrap_obstacle::no_union;
+}
+
+// Scrap `faces` as left, with the union nearest to taking it among `evaluations` (each merge
+// across `edges[k]`, stopped by `stopped[k]`): one that passed, then one within h, then the
+// lowest δ measured or bounded.
+inline Scrap_left nearest_scrap_union(const Surface_mesh& mesh, std::vector<Face_index> faces,
+                                      const std::vector<Removal_evaluation>& evaluations,
+                                      const std::vector<const std::vector<Edge_index>*>& edges,
+                                      const std::vector<Scrap_obstacle>& stopped) {
+  auto rank = [&](std::size_t k) {
+    switch (stopped[k]) {
+      case Scrap_obstacle::shape: return evaluations[k].passes ? 0 : 2;  // else refused untested
+      case Scrap_obstacle::seam_lengths: return 0;
+      case Scrap_obstacle::self_overlap:
+      case Scrap_obstacle::flipped_faces:
+      case Scrap_obstacle::tester_rule: return 1;
+      case Scrap_obstacle::area_change: return 2;
+      case Scrap_obstacle::no_union: return 3;
+    }
+    return 3;
+  };
+  auto measured = [&](std::size_t k) {
+    const Removal_evaluation& ev = evaluations[k];
+    return ev.flattened || ev.early_reject ? ev.delta : std::numeric_limits<double>::infinity();
+  };
+  Scrap_left left;
+  left.faces = std::move(faces);
+  std::size_t nearest = stopped.size();
+  for (std::size_t k = 0; k < stopped.size(); ++k)
+    if (nearest == stopped.size() || rank(k) < rank(nearest) ||
+        (rank(k) == rank(nearest) && measured(k) < measured(nearest)))
+      nearest = k;
+  if (nearest == stopped.size() || stopped[nearest] == Scrap_obstacle::no_union) return left;
+  left.obstacle = stopped[nearest];
+  left.delta = measured(nearest);
+  // The neighbour's face across their seam, which the later steps leave where it is.
+  const Halfedge_index h = mesh.halfedge(edges[nearest]->front());
+  const bool own = std::find(left.faces.begin(), left.faces.end(), mesh.face(h)) != left.faces.end();
+  left.neighbour_face = own ? mesh.face(mesh.opposite(h)) : mesh.face(h);
+  return left;
+}
+
 // Scraps (fewer than small_piece_faces faces, or under small_piece_area of the surface):
 // each merges into the neighbour that passes and keeps shapes best (the least shape defect
 // added, then the lowest δ), the shape budget aside: a scrap left on the sheet is worse.
@@ -1403,26 +1459,10 @@ void absorb_small_pieces(State& state, const Importance& importance,
         rule.absorbs_scrap = false;
         return !state.refuses_shape(rule, shape, 0.0, std::numeric_limits<double>::infinity());
       };
-      // What stopped each union, for a scrap that stays (Scrap_left), and its δ where one was
-      // measured or bounded.
-      std::vector<Scrap_obstacle> stopped(merges.size(), Scrap_obstacle::no_union);
-      std::vector<double> measured(merges.size(), std::numeric_limits<double>::infinity());
-      for (std::size_t k = 0; k < merges.size(); ++k) {
-        const Removal_evaluation& ev = evaluations[k];
-        if (ev.flattened || ev.early_reject) measured[k] = ev.delta;
-        if (ev.flattened && !ev.passes) {
-          // The cold retry's result says why a layout within h failed, where there was one.
-          const Developability_result& why = ev.cold_failure.uv.empty() ? ev.failure : ev.cold_failure;
-          stopped[k] = ev.delta > options.test.threshold ? Scrap_obstacle::area_change
-                       : why.boundary_overlaps > 0       ? Scrap_obstacle::self_overlap
-                       : why.flipped_faces > 0           ? Scrap_obstacle::flipped_faces
-                                                         : Scrap_obstacle::tester_rule;
-        } else if (ev.early_reject || ev.contains_failure) {
-          stopped[k] = Scrap_obstacle::area_change;
-        } else if (ev.shape_refused) {
-          stopped[k] = Scrap_obstacle::shape;
-        }
-      }
+      // What stopped each union, for a scrap that stays (Scrap_left).
+      std::vector<Scrap_obstacle> stopped(merges.size());
+      for (std::size_t k = 0; k < merges.size(); ++k)
+        stopped[k] = failed_union_obstacle(evaluations[k], options.test.threshold);
       for (std::size_t k : passing) {
         const int q = merges[k].first;
         if (!shape_passes(q, evaluations[k].shape)) {
@@ -1445,36 +1485,11 @@ void absorb_small_pieces(State& state, const Importance& importance,
         merged = true;
         continue;
       }
-      {  // the nearest union: one that passed, then one within h, then the lowest δ
-        auto rank = [&](std::size_t k) {
-          switch (stopped[k]) {
-            case Scrap_obstacle::shape: return evaluations[k].passes ? 0 : 2;  // else refused untested
-            case Scrap_obstacle::seam_lengths: return 0;
-            case Scrap_obstacle::self_overlap:
-            case Scrap_obstacle::flipped_faces:
-            case Scrap_obstacle::tester_rule: return 1;
-            case Scrap_obstacle::area_change: return 2;
-            case Scrap_obstacle::no_union: return 3;
-          }
-          return 3;
-        };
-        Scrap_left left;
-        left.faces = state.piece(p).faces;
-        std::size_t nearest = merges.size();
-        for (std::size_t k = 0; k < merges.size(); ++k)
-          if (nearest == merges.size() || rank(k) < rank(nearest) ||
-              (rank(k) == rank(nearest) && measured[k] < measured[nearest]))
-            nearest = k;
-        if (nearest < merges.size() && stopped[nearest] != Scrap_obstacle::no_union) {
-          left.obstacle = stopped[nearest];
-          left.delta = measured[nearest];
-          // The neighbour's face across their seam, which the later steps leave where it is.
-          const Surface_mesh& mesh = state.mesh();
-          const Halfedge_index h = mesh.halfedge(merges[nearest].second->front());
-          const bool own = std::find(left.faces.begin(), left.faces.end(), mesh.face(h)) != left.faces.end();
-          left.neighbour_face = own ? mesh.face(mesh.opposite(h)) : mesh.face(h);
-        }
-        obstacles[p] = {state.version(p), left};
+      {
+        std::vector<const std::vector<Edge_index>*> edges;
+        for (const auto& merge : merges) edges.push_back(merge.second);
+        obstacles[p] = {state.version(p),
+                        nearest_scrap_union(state.mesh(), state.piece(p).faces, evaluations, edges, stopped)};
       }
       if (options.dissolve_scraps) {
         // No neighbour takes all of it: perhaps each takes its side.
