@@ -366,6 +366,30 @@ TEST(Tool, ShapeOptionsReachTheStages) {
   EXPECT_TRUE(report["final_flattening"]["checks"]["passed"].get<bool>());
 }
 
+// --merge-reweight: the tests of the merges re-weighted towards the faces beyond h pass more
+// merges, so seam removal ends with fewer pieces; every guarantee holds as without.
+TEST(Tool, MergeReweightMergesMoreWithTheSameChecks) {
+  Temporary_directory dir;
+  nlohmann::json reports[2];
+  for (int k = 0; k < 2; ++k) {
+    const std::string out = dir.file(k == 0 ? "plain" : "reweighted");
+    const Tool_run r = run_tool(test::data_path("fish_low_resolution.obj") + " -o " + out + " --size 30cm -q" +
+                                    (k == 0 ? "" : " --merge-reweight 2"),
+                                dir);
+    ASSERT_EQ(r.status, 0) << r.err;
+    reports[k] = nlohmann::json::parse(read_file(out + "/report.json"));
+    EXPECT_TRUE(reports[k]["final_flattening"]["checks"]["passed"].get<bool>());
+    EXPECT_LE(reports[k]["final_flattening"]["checks"]["worst_delta"].get<double>(), 0.05);
+  }
+  EXPECT_EQ(reports[0]["seam_removal"]["arap_reweight_rounds"], 0);
+  EXPECT_EQ(reports[1]["seam_removal"]["arap_reweight_rounds"], 2);
+  // The local seams test plainly either way: the same patches go into removal.
+  EXPECT_EQ(reports[1]["seam_removal"]["pieces_before"], reports[0]["seam_removal"]["pieces_before"]);
+  // Measured: 17 pieces after removal without, 13 with (22 and 18 at the end).
+  EXPECT_LT(reports[1]["seam_removal"]["pieces_after"].get<int>(), reports[0]["seam_removal"]["pieces_after"].get<int>());
+  EXPECT_LT(reports[1]["pieces"]["count"].get<int>(), reports[0]["pieces"]["count"].get<int>());
+}
+
 TEST(Tool, SmoothSeamCurvesRefineTheMeshAndTheOutputsFollow) {
   Temporary_directory dir;
   const std::string out = dir.file("tri");

@@ -63,6 +63,8 @@ struct Command_line {
   plushseg::Structural_seam_options structural;
   std::string composition = "product";
   plushseg::Developable_patch_options developable;
+  // Arap_options::reweight_rounds of the tests from seam removal on (local seams test plainly).
+  std::size_t merge_reweight_rounds = 0;
   std::string tester = "arap";
   std::string measure = "absolute";
   plushseg::Seam_removal_pipeline_options removal;
@@ -179,6 +181,12 @@ void add_options(CLI::App& app, Command_line& cl) {
                  "After seam removal, and again after the final flattening's scraps, rounds in "
                  "which two neighbours are divided anew along a straight chord between corners "
                  "of their outline where that leaves better shapes (0: none)")
+      ->capture_default_str();
+  app.add_option("--merge-reweight", cl.merge_reweight_rounds,
+                 "From seam removal on, the ARAP test goes on from a layout with faces beyond the "
+                 "threshold for this many rounds, those faces weighted more: more merges pass, so "
+                 "fewer and larger pieces on smooth models (bear 59 -> 49), more scraps on "
+                 "low-poly ones, a fifth more time (0: plain ARAP, as for the local seams)")
       ->capture_default_str();
   app.add_flag("--remove-after-reshape", cl.removal.removal.remove_after_reshape,
                "After reshaping, try the merges of the reshaped pieces again, and reshape once more: "
@@ -439,6 +447,9 @@ int run(Command_line& cl) {
   plushseg::Piece_splitting_result necks;
   plushseg::Seam_curve_result curves;
   plushseg::Final_flattening_result finalized;
+  // The options of the stages that merge, and of every one after them: the re-weighting asked
+  // for (--merge-reweight) on top of the local seams' own.
+  plushseg::Developable_patch_options merging;
   if (local) {
     cl.developable.tester = cl.tester == "arap" ? plushseg::Tester_kind::arap : plushseg::Tester_kind::lpfb;
     cl.developable.local.test.measure = cl.measure == "expansion" ? plushseg::Area_measure::expansion
@@ -449,6 +460,8 @@ int run(Command_line& cl) {
     cl.developable.local.peel =
         cl.peel == "along" ? plushseg::Peel_direction::along : plushseg::Peel_direction::across;
     developable = plushseg::generate_developable_patches(segmented, seams, cl.developable, progress);
+    merging = cl.developable;
+    merging.arap.reweight_rounds = std::max(merging.arap.reweight_rounds, cl.merge_reweight_rounds);
     if (removal) {
       cl.removal.strategy = cl.strategy == "greedy"     ? plushseg::Strategy_kind::greedy
                             : cl.strategy == "smallest" ? plushseg::Strategy_kind::smallest
@@ -457,7 +470,7 @@ int run(Command_line& cl) {
       report_pieces_before_removal = developable.patches.size();
       // Takes the pieces; the counts stay in `developable` for the report.
       removed = plushseg::remove_unneeded_seams(segmented, seams, std::move(developable),
-                                                cl.developable, cl.removal, progress);
+                                                merging, cl.removal, progress);
       pieces = std::move(removed.pieces);
       removed_pieces = pieces.size();
     } else {
@@ -488,7 +501,7 @@ int run(Command_line& cl) {
       if (removal) {
         // …and merge again what the splits made needlessly small.
         plushseg::Seam_removal_result merged = plushseg::remove_unneeded_seams(
-            prepared, seams, std::move(developable), cl.developable, cl.removal, progress);
+            prepared, seams, std::move(developable), merging, cl.removal, progress);
         pieces = std::move(merged.pieces);
         removed.removed_segments += merged.removed_segments;
         removed_pieces = pieces.size();
@@ -508,16 +521,16 @@ int run(Command_line& cl) {
       plushseg::Seam_straightening_options straightening;
       straightening.threads = cl.structural.threads;
       straightened =
-          plushseg::straighten_piece_seams(prepared, seams, pieces, cl.developable, straightening, {}, &teeth);
+          plushseg::straighten_piece_seams(prepared, seams, pieces, merging, straightening, {}, &teeth);
       if (cl.split_necks) {
         cl.splitting.small_piece_faces = cl.removal.removal.small_piece_faces;
         cl.splitting.small_piece_area = cl.removal.removal.small_piece_area;
         cl.splitting.min_piece_width = cl.removal.removal.min_piece_width;
-        necks = plushseg::split_branching_pieces(prepared, seams, pieces, cl.developable, cl.splitting);
+        necks = plushseg::split_branching_pieces(prepared, seams, pieces, merging, cl.splitting);
       }
     }
     if (removal && cl.seam_curves == "smooth") {  // local seams' pieces stay as the paper's stage left them
-      curves = plushseg::smooth_piece_seams(prepared, seams, pieces, cl.developable, {}, cl.structural.threads);
+      curves = plushseg::smooth_piece_seams(prepared, seams, pieces, merging, {}, cl.structural.threads);
       initial_seams.resize(mesh.number_of_edges(), false);  // the refinement's edges were no seams
     }
     plushseg::Final_flattening_options final_options;
@@ -528,7 +541,7 @@ int run(Command_line& cl) {
     final_options.reshape_rounds = cl.removal.removal.reshape_rounds;
     if (!removal || !cl.final_teeth) final_options.teeth_reweight_rounds = 0;
     final_options.dissolve_scraps = cl.removal.removal.dissolve_scraps;
-    finalized = plushseg::finalize_flattening(prepared, seams, pieces, cl.developable, final_options);
+    finalized = plushseg::finalize_flattening(prepared, seams, pieces, merging, final_options);
     patches = pieces.size();
   }
   const auto write_start = clock::now();
@@ -612,6 +625,7 @@ int run(Command_line& cl) {
     if (removal) {
       report["seam_removal"] = plushseg::tool::seam_removal_json(removed, report_pieces_before_removal,
                                                                  removed_pieces);
+      report["seam_removal"]["arap_reweight_rounds"] = cl.merge_reweight_rounds;
       report["seam_straightening"] = plushseg::tool::seam_straightening_json(straightened);
       report["outline_teeth"] = plushseg::tool::outline_teeth_json(teeth);
       report["neck_splitting"] = plushseg::tool::piece_splitting_json(necks);
