@@ -7,6 +7,7 @@ add_library(plushseg_instances STATIC
   instances/skeleton.cpp
   instances/sdf_seams.cpp
   instances/simplification.cpp
+  instances/mirror_symmetry.cpp
   instances/pipeline.cpp)
 target_link_libraries(plushseg_instances PUBLIC plushseg::plushseg)
 target_compile_definitions(plushseg_instances PUBLIC PLUSHSEG_SEPARATE_COMPILATION)

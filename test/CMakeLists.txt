@@ -6,6 +6,7 @@ include(GoogleTest)
 add_executable(plushseg_tests
   mesh_preparation_test.cpp
   curvature_test.cpp
+  mirror_symmetry_test.cpp
   conformal_factor_test.cpp
   skeleton_test.cpp
   edge_weight_test.cpp

@@ -748,3 +748,44 @@ TEST(Tool, RotatedScaledMovedAndRenumberedInputGivesTheSamePieces) {
   EXPECT_NEAR(a["final_flattening"]["checks"]["worst_seam_mismatch"].get<double>(),
               b["final_flattening"]["checks"]["worst_seam_mismatch"].get<double>(), 1e-6);
 }
+
+// The mirror plane in report.json, in input coordinates: the triceratops' vertices pair up
+// across z = 0.01571; the layout's share that mirrors is measured; off leaves it out; an axis is a start.
+TEST(Tool, ReportsTheMirrorPlaneAndHowMuchOfTheLayoutMirrors) {
+  Temporary_directory dir;
+  const std::string out = dir.file("tri");
+  ASSERT_EQ(run_tool(test::data_path("triceratops.off") + " -o " + out + " --size 30cm", dir).status, 0);
+  const auto report = nlohmann::json::parse(read_file(out + "/report.json"));
+  const auto& s = report["symmetry"];
+  EXPECT_EQ(s["mode"], "auto");
+  EXPECT_TRUE(s["symmetric"].get<bool>());
+  EXPECT_LT(s["residual"].get<double>(), 1e-6);
+  EXPECT_GT(std::abs(s["plane"]["normal"][2].get<double>()), 1 - 1e-9);
+  EXPECT_NEAR(s["plane"]["point"][2].get<double>(), 0.01571, 1e-5);
+  EXPECT_FALSE(s["layout_made_symmetric"].get<bool>());
+  const auto& layout = s["layout"];
+  const double fraction = layout["mirrored_area_fraction"];
+  EXPECT_GE(fraction, 0.0);
+  EXPECT_LE(fraction, 1.0);
+  const std::size_t pieces = report["pieces"]["count"];
+  EXPECT_EQ(layout["pieces_to_draw"].get<std::size_t>() + layout["mirror_pairs"].get<std::size_t>(), pieces);
+
+  ASSERT_EQ(run_tool(test::data_path("elephant.off") + " -o " + dir.file("e") + " --stop-after seams", dir).status, 0);
+  const auto elephant = nlohmann::json::parse(read_file(dir.file("e") + "/report.json"))["symmetry"];
+  EXPECT_FALSE(elephant["symmetric"].get<bool>());
+  EXPECT_GT(elephant["residual"].get<double>(), elephant["max_residual"].get<double>());
+  EXPECT_FALSE(elephant.contains("layout"));  // no pieces
+
+  ASSERT_EQ(run_tool(test::data_path("triceratops.off") + " -o " + dir.file("off") + " --stop-after seams --symmetry off",
+                     dir).status, 0);
+  EXPECT_EQ(nlohmann::json::parse(read_file(dir.file("off") + "/report.json"))["symmetry"],
+            nlohmann::json({{"mode", "off"}}));
+
+  ASSERT_EQ(run_tool(test::data_path("triceratops.off") + " -o " + dir.file("x") + " --stop-after seams --symmetry x",
+                     dir).status, 0);
+  const auto x = nlohmann::json::parse(read_file(dir.file("x") + "/report.json"))["symmetry"];
+  ASSERT_EQ(x["candidates"].size(), 1u);
+  EXPECT_NEAR(std::abs(x["candidates"][0]["start_normal"][0].get<double>()), 1.0, 1e-9);
+
+  EXPECT_EQ(run_tool(test::data_path("triceratops.off") + " -o " + dir.file("w") + " --symmetry w", dir).status, 2);
+}

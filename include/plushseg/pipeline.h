@@ -26,6 +26,7 @@
 #include <plushseg/local_seams.h>
 #include <plushseg/errors.h>
 #include <plushseg/mesh_preparation.h>
+#include <plushseg/mirror_symmetry.h>
 #include <plushseg/outline_teeth.h>
 #include <plushseg/internal/cheapest_path.h>
 #include <plushseg/patches.h>

@@ -80,6 +80,7 @@ struct Command_line {
   std::string notch_spacing = "5cm";
   std::string page = "a4";
   std::string up = "y";
+  std::string symmetry = "auto";
 };
 
 // CLI11's NonNegativeNumber prints the largest double in its message; say it plainly.
@@ -262,6 +263,13 @@ void add_options(CLI::App& app, Command_line& cl) {
   app.add_option("--page", cl.page, "Paper of patterns.pdf")
       ->check(CLI::IsMember({"a4", "letter"}))
       ->capture_default_str();
+  app.add_option("--symmetry", cl.symmetry,
+                 "Mirror plane of the toy: auto (found by reflective ICP from its principal axes), off, "
+                 "or the input axis x, y or z its normal lies along (refined). report.json gives the plane, "
+                 "how far the surface is from mirroring onto itself across it, and how much of the "
+                 "layout does; the layout is not made symmetric yet")
+      ->check(CLI::IsMember({"auto", "off", "x", "y", "z"}))
+      ->capture_default_str();
   app.add_option("--up", cl.up,
                  "The toy's up axis in the file: grain lines follow it, pictures stand on it")
       ->check(CLI::IsMember({"x", "y", "z", "-x", "-y", "-z"}))
@@ -381,6 +389,19 @@ int run(Command_line& cl) {
   plushseg::Prepared_mesh prepared = plushseg::load_mesh(cl.input, read);
   const double load_seconds = std::chrono::duration<double>(clock::now() - start).count();
   check_memory(cl, prepared.mesh.number_of_faces());
+  std::optional<plushseg::Mirror_symmetry> symmetry;
+  double symmetry_seconds = 0;
+  if (cl.symmetry != "off") {
+    const auto symmetry_start = clock::now();
+    plushseg::Mirror_symmetry_options mirror_options;
+    if (cl.symmetry != "auto") {  // the input axis, in the working frame
+      const int i = cl.symmetry == "x" ? 0 : cl.symmetry == "y" ? 1 : 2;
+      const auto& axes = prepared.normalization.axes;
+      mirror_options.start_normals = {plushseg::Vector_3(axes[0][i], axes[1][i], axes[2][i])};
+    }
+    symmetry = plushseg::find_mirror_symmetry(prepared.mesh, mirror_options);
+    symmetry_seconds = std::chrono::duration<double>(clock::now() - symmetry_start).count();
+  }
 
   // The sheet's scale, known before the pieces are: no piece may be narrower than twice the
   // seam allowance at the size it will be sewn.
@@ -619,6 +640,22 @@ int run(Command_line& cl) {
   report["parameters"] = plushseg::tool::structural_parameters_json(cl.structural);
   report["structural_seams"] = plushseg::tool::structural_seams_json(seams, mesh, prepared.normalization);
   report["patches"] = patches;
+  if (symmetry) {
+    std::optional<plushseg::Layout_symmetry> layout;
+    if (local) {
+      const auto layout_start = clock::now();
+      std::vector<std::size_t> face_piece(mesh.number_of_faces(), 0);
+      for (std::size_t k = 0; k < pieces.size(); ++k)
+        for (plushseg::Face_index f : pieces[k].faces) face_piece[f] = k;
+      layout = plushseg::measure_layout_symmetry(mesh, plushseg::mirror_faces(mesh, symmetry->plane), face_piece,
+                                                 pieces.size());
+      symmetry_seconds += std::chrono::duration<double>(clock::now() - layout_start).count();
+    }
+    report["symmetry"] = plushseg::tool::symmetry_json(cl.symmetry, *symmetry, layout ? &*layout : nullptr,
+                                                       prepared.normalization);
+  } else {
+    report["symmetry"] = {{"mode", "off"}};
+  }
   if (local) {
     const auto measures = plushseg::io::measure_pieces(prepared, pieces, 1.0 / prepared.normalization.scale);
     report["local_seams"] = plushseg::tool::local_seams_json(developable, cl.developable, seams.sliver_seam_edges);
@@ -643,6 +680,7 @@ int run(Command_line& cl) {
     timings.insert(timings.end(), simplification_timings.begin(), simplification_timings.end());
   }
   timings.insert(timings.end(), seams.timings.begin(), seams.timings.end());
+  if (symmetry) timings.push_back({"symmetry", symmetry_seconds});
   timings.push_back({"write outputs", write_seconds});
   if (cl.timings) report["seconds"] = plushseg::tool::timings_json(timings);
   {

@@ -298,6 +298,44 @@ Json final_flattening_json(const Final_flattening_result& r, const Pattern_check
   return j;
 }
 
+Json symmetry_json(const std::string& mode, const Mirror_symmetry& symmetry, const Layout_symmetry* layout,
+                   const Normalization& normalization) {
+  auto vector = [](const Vector_3& v) { return Json::array({v.x(), v.y(), v.z()}); };
+  // Working = scale · R (input − centre) with R's rows the axes: a working direction n is
+  // Rᵀ n in the input.
+  auto input_direction = [&normalization](const Vector_3& n) {
+    const auto& a = normalization.axes;
+    return n.x() * a[0] + n.y() * a[1] + n.z() * a[2];
+  };
+  auto plane_json = [&](const Mirror_plane& plane) {
+    const Point_3 on = normalization.to_input(CGAL::ORIGIN + plane.offset * plane.normal);
+    return Json{{"normal", vector(input_direction(plane.normal))},
+                {"point", Json::array({on.x(), on.y(), on.z()})}};
+  };
+  Json j;
+  j["mode"] = mode;
+  j["plane"] = plane_json(symmetry.plane);
+  j["residual"] = symmetry.residual;
+  j["max_residual"] = Mirror_symmetry_options{}.max_residual;
+  j["symmetric"] = symmetry.symmetric;
+  Json candidates = Json::array();
+  for (const Mirror_candidate& c : symmetry.candidates) {
+    Json x = plane_json(c.plane);
+    x["start_normal"] = vector(input_direction(c.start_normal));
+    x["residual"] = c.residual;
+    x["iterations"] = c.iterations;
+    candidates.push_back(x);
+  }
+  j["candidates"] = candidates;
+  j["layout_made_symmetric"] = false;
+  if (layout)
+    j["layout"] = {{"mirrored_area_fraction", layout->mirrored_area_fraction},
+                   {"mirror_pairs", layout->mirror_pairs},
+                   {"self_mirrored", layout->self_mirrored},
+                   {"pieces_to_draw", layout->pieces_to_draw}};
+  return j;
+}
+
 Json sheet_json(const io::Pattern_sheet& sheet, const io::Sheet_options& options, const io::Page_format& page,
                 std::size_t pages) {
   Json j;
