@@ -11,6 +11,7 @@
 #include <limits>
 #include <map>
 #include <numeric>
+#include <tuple>
 
 namespace plushseg::io {
 
@@ -406,26 +407,33 @@ Pattern_sheet make_pattern_sheet(const Prepared_mesh& prepared,
       if (std::abs(ai - aj) > 0.01 * ai) continue;
       Motion m;
       if (!congruent(all[i].sewing, all[j].sewing, 0.01, true, m)) continue;
-      // Sides correspond by their middles.
-      std::vector<std::size_t> onto(all[j].seams.size());
-      bool one_to_one = true;
-      std::vector<bool> taken(all[i].seams.size(), false);
-      for (std::size_t r = 0; r < all[j].seams.size(); ++r) {
+      // Sides correspond by their middles and ends (a reflected copy runs the other way),
+      // the closest pairs first: the two sides of a nearly closed dart lie on each other, and
+      // either may take either.
+      const std::size_t n_sides = all[j].seams.size();
+      std::vector<std::tuple<double, std::size_t, std::size_t>> pairs;
+      for (std::size_t r = 0; r < n_sides; ++r) {
         const auto& side = all[j].seams[r];
         const Point_2 middle = m(point_along_line(side.line, side.length / 2).first);
-        double best = std::numeric_limits<double>::infinity();
-        for (std::size_t q = 0; q < all[i].seams.size(); ++q) {
+        const Point_2 first = m(side.line.front()), last = m(side.line.back());
+        for (std::size_t q = 0; q < n_sides; ++q) {
           const auto& other = all[i].seams[q];
-          const double d = CGAL::squared_distance(middle, point_along_line(other.line, other.length / 2).first);
-          if (d < best) {
-            best = d;
-            onto[r] = q;
-          }
+          const double d = CGAL::squared_distance(middle, point_along_line(other.line, other.length / 2).first) +
+                           std::min(CGAL::squared_distance(first, other.line.front()) +
+                                        CGAL::squared_distance(last, other.line.back()),
+                                    CGAL::squared_distance(first, other.line.back()) +
+                                        CGAL::squared_distance(last, other.line.front()));
+          pairs.emplace_back(d, r, q);
         }
-        one_to_one = one_to_one && !taken[onto[r]];
-        taken[onto[r]] = true;
       }
-      if (!one_to_one) continue;
+      std::sort(pairs.begin(), pairs.end());
+      std::vector<std::size_t> onto(n_sides, n_sides);
+      std::vector<bool> taken(n_sides, false);
+      for (const auto& [d, r, q] : pairs)
+        if (onto[r] == n_sides && !taken[q]) {
+          onto[r] = q;
+          taken[q] = true;
+        }
       same_as[j] = static_cast<int>(i);
       all[i].copies += 1;
       all[i].mirrored_copy = all[i].mirrored_copy || m.reflect;
