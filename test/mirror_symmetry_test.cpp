@@ -2,6 +2,7 @@
 #include "test_meshes.h"
 
 #include <plushseg/mesh_preparation.h>
+#include <plushseg/mirror_halves.h>
 #include <plushseg/mirror_symmetry.h>
 
 #include <gtest/gtest.h>
@@ -40,6 +41,12 @@ Vector_3 perpendicular(const Vector_3& n) {
   const Vector_3 p = std::abs(n.x()) < 0.9 ? CGAL::cross_product(n, Vector_3(1, 0, 0))
                                            : CGAL::cross_product(n, Vector_3(0, 1, 0));
   return p / std::sqrt(p.squared_length());
+}
+
+double face_area(const Surface_mesh& mesh, Face_index f) {
+  const Halfedge_index h = mesh.halfedge(f);
+  return std::sqrt(CGAL::squared_area(mesh.point(mesh.source(h)), mesh.point(mesh.target(h)),
+                                      mesh.point(mesh.target(mesh.next(h)))));
 }
 
 const Prepared_mesh& triceratops() {
@@ -208,4 +215,143 @@ TEST(LayoutSymmetry, RejectsLabelsThatDoNotFit) {
                Invalid_argument);
   EXPECT_THROW(measure_layout_symmetry(mesh, mirror, std::vector<std::size_t>(mesh.number_of_faces(), 1), 1),
                Invalid_argument);
+}
+
+// ---- A symmetric layout: the mesh made of one half and its image, and the pieces carried ----
+
+namespace {
+
+// Bear cut at its own mirror plane and glued to its mirror image.
+struct Bear_halves {
+  Prepared_mesh original = load_mesh(test::data_path("bear.off"));
+  Mirror_plane plane = find_mirror_symmetry(original.mesh).plane;
+  Mirror_half_report report;
+  Prepared_mesh symmetric = make_mirror_symmetric(original, plane, {}, &report);
+};
+
+const Bear_halves& bear_halves() {
+  static const Bear_halves halves;
+  return halves;
+}
+
+}  // namespace
+
+// The kept half and its image close up along the plane into one manifold surface that mirrors
+// onto itself exactly, face by face, and lies where bear's surface does (to its asymmetry).
+TEST(MirrorHalves, TheHalvesCloseUpIntoAnExactlySymmetricSurface) {
+  const Bear_halves& b = bear_halves();
+  const Surface_mesh& mesh = b.symmetric.mesh;
+  EXPECT_TRUE(CGAL::is_valid_polygon_mesh(mesh));
+  EXPECT_TRUE(CGAL::is_closed(mesh));
+  ASSERT_EQ(mesh.number_of_faces(), 2 * b.report.kept_faces);
+  EXPECT_GT(b.report.plane_vertices, 100u);
+  const auto side = mesh.property_map<Face_index, int>("f:mirror_side").first;
+  const std::size_t k = b.report.kept_faces;
+  double area = 0, original_area = 0;
+  for (Face_index f : mesh.faces()) {
+    EXPECT_EQ(side[f], static_cast<std::size_t>(f) < k ? 0 : 1);
+    area += face_area(mesh, f);
+    if (static_cast<std::size_t>(f) >= k) continue;
+    // Face f + k is the image of face f, turned the other way round.
+    const Face_index g(static_cast<Surface_mesh::size_type>(static_cast<std::size_t>(f) + k));
+    const Halfedge_index h = mesh.halfedge(f), i = mesh.halfedge(g);
+    EXPECT_NEAR(CGAL::squared_distance(b.plane.reflect(CGAL::centroid(mesh.point(mesh.source(h)), mesh.point(mesh.target(h)),
+                                                                       mesh.point(mesh.target(mesh.next(h))))),
+                                       CGAL::centroid(mesh.point(mesh.source(i)), mesh.point(mesh.target(i)),
+                                                      mesh.point(mesh.target(mesh.next(i))))),
+                0.0, 1e-20);
+    EXPECT_GT(b.plane.signed_distance(CGAL::centroid(mesh.point(mesh.source(h)), mesh.point(mesh.target(h)),
+                                                     mesh.point(mesh.target(mesh.next(h))))),
+              0.0);
+  }
+  for (Face_index f : b.original.mesh.faces()) original_area += face_area(b.original.mesh, f);
+  EXPECT_NEAR(area / original_area, 1.0, 0.02);
+  EXPECT_LT(find_mirror_symmetry(mesh).residual, 1e-6);
+  // The input's vertices of the kept half keep their numbers; moved and mirrored ones have none.
+  const auto input_index = input_vertex_index_map(mesh);
+  const auto input_point = input_point_map(mesh);
+  std::size_t from_input = 0;
+  for (Vertex_index v : mesh.vertices()) {
+    if (input_index[v] == std::numeric_limits<std::size_t>::max()) continue;
+    ++from_input;
+    EXPECT_EQ(input_point[v], b.original.input_points[input_index[v]]);
+    EXPECT_GE(b.plane.signed_distance(mesh.point(v)), 0.0);
+  }
+  EXPECT_GT(from_input, b.original.mesh.number_of_vertices() / 3);
+  const auto input_face = input_face_index_map(mesh);
+  for (Face_index f : mesh.faces()) EXPECT_LT(input_face[f], b.original.report.input_faces);
+}
+
+// The cut along the plane makes no sliver: no face with an angle under 1° that bear lacks.
+TEST(MirrorHalves, TheCutMakesNoSliver) {
+  const Bear_halves& b = bear_halves();
+  double before = M_PI, after = M_PI;
+  for (Face_index f : b.original.mesh.faces()) before = std::min(before, test::smallest_face_angle(b.original.mesh, f));
+  for (Face_index f : b.symmetric.mesh.faces()) after = std::min(after, test::smallest_face_angle(b.symmetric.mesh, f));
+  EXPECT_GE(after, std::min(before, M_PI / 180));
+}
+
+// The pieces of the kept half, each followed by its image with its layout reflected: as large
+// in the plane, no face flipped, the mesh rebuilt around them closed; the plane cut through
+// faces (0.1 off the sphere's centre) and the lens mirrors onto itself.
+TEST(MirrorHalves, TheKeptHalfsPiecesAreCarriedAcross) {
+  // A sphere cut off the centre and mirrored: a lens of two caps.
+  Mirror_plane plane;
+  plane.normal = Vector_3(1, 0, 0);
+  plane.offset = 0.1;
+  Prepared_mesh prepared = make_mirror_symmetric(prepare_mesh(test::soup_of(test::icosphere(1, 3)),
+                                                              Preparation_options{false}), plane);
+  Surface_mesh& mesh = prepared.mesh;
+  // Four pieces: the halves of each cap on either side of the plane y = 0.
+  Mirror_plane across;
+  across.normal = Vector_3(0, 1, 0);
+  const auto side = mesh.property_map<Face_index, int>("f:mirror_side").first;
+  std::vector<std::size_t> label(mesh.number_of_faces());
+  for (Face_index f : mesh.faces())
+    label[f] = 2 * static_cast<std::size_t>(side[f]) + (across.signed_distance(face_centroid(mesh, f)) > 0 ? 0 : 1);
+  auto seams = mesh.add_property_map<Edge_index, bool>("e:seam", false).first;
+  auto seam_vertices = mesh.add_property_map<Vertex_index, bool>("v:seam", false).first;
+  for (Edge_index e : mesh.edges())
+    if (label[mesh.face(mesh.halfedge(e, 0))] != label[mesh.face(mesh.halfedge(e, 1))]) set_seam(mesh, seams, seam_vertices, e, true);
+  std::vector<Flattened_patch> pieces;
+  for (std::size_t l : {0, 1, 2, 3}) {
+    std::vector<Face_index> faces;
+    for (Face_index f : mesh.faces())
+      if (label[f] == l) faces.push_back(f);
+    const Patch_view view(mesh, seams, seam_vertices, faces);
+    ASSERT_TRUE(view.is_disc());
+    const Patch_geometry g(view);
+    Developability_result r;
+    r.uv = flatten_lscm(view, g).uv;
+    measure_flattening(view, g, Developability_options{}, r);
+    ASSERT_EQ(r.flipped_faces, 0u);
+    pieces.push_back(make_flattened_patch(view, faces, std::move(r)));
+  }
+  EXPECT_LT(find_mirror_symmetry(mesh).residual, 1e-6);
+  const std::size_t faces_before = mesh.number_of_faces();
+  const Mirror_half_remap remap = mirror_kept_half(prepared, plane, pieces);
+  ASSERT_EQ(pieces.size(), 4u);
+  EXPECT_TRUE(CGAL::is_closed(prepared.mesh));
+  EXPECT_EQ(prepared.mesh.number_of_faces(), faces_before);
+  EXPECT_EQ(remap.vertex.size(), remap.mirror_vertex.size());
+  const Surface_mesh& rebuilt = prepared.mesh;
+  const auto rebuilt_seams = rebuilt.property_map<Edge_index, bool>("e:seam").first;
+  const auto rebuilt_seam_vertices = rebuilt.property_map<Vertex_index, bool>("v:seam").first;
+  for (std::size_t p = 0; p < 4; p += 2) {
+    const Flattened_patch &a = pieces[p], &b = pieces[p + 1];
+    ASSERT_EQ(a.faces.size(), b.faces.size());
+    const Patch_view va(rebuilt, rebuilt_seams, rebuilt_seam_vertices, a.faces);
+    const Patch_view vb(rebuilt, rebuilt_seams, rebuilt_seam_vertices, b.faces);
+    double area_a = 0, area_b = 0;
+    for (std::size_t f = 0; f < a.faces.size(); ++f) {
+      const double fa = flattened_area(va, a.uv, f), fb = flattened_area(vb, b.uv, f);
+      EXPECT_GT(fa, 0);
+      EXPECT_GT(fb, 0);  // the image's faces turn the other way, its layout too
+      EXPECT_NEAR(fa, fb, 1e-12);
+      area_a += fa;
+      area_b += fb;
+    }
+    EXPECT_NEAR(area_a, area_b, 1e-12 * area_a);
+    EXPECT_EQ(a.delta, b.delta);
+  }
 }

@@ -373,7 +373,7 @@ TEST(Tool, MergeReweightMergesMoreWithTheSameChecks) {
   nlohmann::json reports[2];
   for (int k = 0; k < 2; ++k) {
     const std::string out = dir.file(k == 0 ? "plain" : "reweighted");
-    const Tool_run r = run_tool(test::data_path("fish_low_resolution.obj") + " -o " + out + " --size 30cm -q" +
+    const Tool_run r = run_tool(test::data_path("fish_low_resolution.obj") + " -o " + out + " --size 30cm -q --symmetry off" +
                                     (k == 0 ? "" : " --merge-reweight 2"),
                                 dir);
     ASSERT_EQ(r.status, 0) << r.err;
@@ -394,7 +394,8 @@ TEST(Tool, SmoothSeamCurvesRefineTheMeshAndTheOutputsFollow) {
   Temporary_directory dir;
   const std::string out = dir.file("tri");
   const Tool_run r =
-      run_tool(test::data_path("triceratops.off") + " -o " + out + " --size 30cm -q", dir);  // smooth: the default
+      // smooth: the default; the input's own mesh (a symmetric layout rebuilds one half)
+      run_tool(test::data_path("triceratops.off") + " -o " + out + " --size 30cm -q --symmetry off", dir);
   ASSERT_EQ(r.status, 0) << r.err;
   const auto report = nlohmann::json::parse(read_file(out + "/report.json"));
   const auto& curves = report["seam_curves"];
@@ -459,7 +460,7 @@ TEST(Tool, SmoothSeamCurvesRefineTheMeshAndTheOutputsFollow) {
   // --seam-curves edges keeps every seam on the edges: the input mesh as it is (a small mesh:
   // this test runs under the sanitizers too).
   const std::string fish = test::data_path("fish_low_resolution.obj");
-  const Tool_run edges = run_tool(fish + " -o " + dir.file("edges") + " --seam-curves edges -q", dir);
+  const Tool_run edges = run_tool(fish + " -o " + dir.file("edges") + " --seam-curves edges -q --symmetry off", dir);
   ASSERT_EQ(edges.status, 0) << edges.err;
   EXPECT_FALSE(nlohmann::json::parse(read_file(dir.file("edges") + "/report.json")).contains("seam_curves"));
   Surface_mesh on_edges;
@@ -635,9 +636,14 @@ TEST(Tool, AwkwardSmallMeshesGetSewablePieces) {
     EXPECT_EQ(checks["flipped_faces"].get<int>(), 0) << c.name;
     EXPECT_EQ(checks["self_overlapping_pieces"].get<int>(), 0) << c.name;
     EXPECT_LT(checks["worst_seam_mismatch"].get<double>(), 0.02) << c.name;
-    std::size_t faces = 0;
+    // Every face written is in one piece (a symmetric toy's mesh is rebuilt from one half).
+    std::size_t faces = 0, written = 0;
     for (const auto& piece : report["pieces"]["list"]) faces += piece["faces"].get<std::size_t>();
-    EXPECT_EQ(faces, report["preparation"]["faces"].get<std::size_t>()) << c.name;
+    std::istringstream obj(read_file(out + "/patterns.obj"));
+    for (std::string line; std::getline(obj, line);) written += line.rfind("f ", 0) == 0;
+    EXPECT_EQ(faces, written) << c.name;
+    if (!report["symmetry"]["layout_made_symmetric"].get<bool>())
+      EXPECT_EQ(faces, report["preparation"]["faces"].get<std::size_t>()) << c.name;
     EXPECT_TRUE(report["sheet"]["pieces_disjoint"].get<bool>()) << c.name;
     EXPECT_GE(report["sheet"]["pdf_pages"].get<int>(), 2) << c.name;
   }
@@ -689,7 +695,9 @@ TEST(Tool, TargetFacesSegmentsACopyAndCutsTheOriginal) {
   EXPECT_LE(report["pieces"]["worst_delta"].get<double>(), 0.05);
   // The pieces are the original's: every one of its faces (cut along the seam curves) is in the
   // segmentation and the patterns.
-  const std::size_t faces = 5660u + report["seam_curves"]["added_faces"].get<std::size_t>();
+  std::size_t faces = 0;  // the pieces' (on the symmetric mesh, one half and its image)
+  for (const auto& piece : report["pieces"]["list"]) faces += piece["faces"].get<std::size_t>();
+  EXPECT_TRUE(report["symmetry"]["layout_made_symmetric"].get<bool>());
   Surface_mesh segmentation;
   std::ifstream ply(out + "/segmentation.ply", std::ios::binary);
   ASSERT_TRUE(CGAL::IO::read_PLY(ply, segmentation));
@@ -750,8 +758,10 @@ TEST(Tool, RotatedScaledMovedAndRenumberedInputGivesTheSamePieces) {
 }
 
 // The mirror plane in report.json, in input coordinates: the triceratops' vertices pair up
-// across z = 0.01571; the layout's share that mirrors is measured; off leaves it out; an axis is a start.
-TEST(Tool, ReportsTheMirrorPlaneAndHowMuchOfTheLayoutMirrors) {
+// across z = 0.01571. The layout is made symmetric: every piece has its mirror image (or is
+// its own), each pair drawn once; every check still holds. Elephant, not symmetric, comes out
+// as with --symmetry off; off leaves the plane out; an axis is a start.
+TEST(Tool, MakesTheLayoutOfASymmetricToySymmetric) {
   Temporary_directory dir;
   const std::string out = dir.file("tri");
   ASSERT_EQ(run_tool(test::data_path("triceratops.off") + " -o " + out + " --size 30cm", dir).status, 0);
@@ -762,19 +772,30 @@ TEST(Tool, ReportsTheMirrorPlaneAndHowMuchOfTheLayoutMirrors) {
   EXPECT_LT(s["residual"].get<double>(), 1e-6);
   EXPECT_GT(std::abs(s["plane"]["normal"][2].get<double>()), 1 - 1e-9);
   EXPECT_NEAR(s["plane"]["point"][2].get<double>(), 0.01571, 1e-5);
-  EXPECT_FALSE(s["layout_made_symmetric"].get<bool>());
+  ASSERT_TRUE(s["layout_made_symmetric"].get<bool>());
+  EXPECT_GT(s["halves"]["plane_vertices"].get<std::size_t>(), 100u);
   const auto& layout = s["layout"];
-  const double fraction = layout["mirrored_area_fraction"];
-  EXPECT_GE(fraction, 0.0);
-  EXPECT_LE(fraction, 1.0);
+  EXPECT_GT(layout["mirrored_area_fraction"].get<double>(), 0.99);
   const std::size_t pieces = report["pieces"]["count"];
-  EXPECT_EQ(layout["pieces_to_draw"].get<std::size_t>() + layout["mirror_pairs"].get<std::size_t>(), pieces);
+  const std::size_t to_draw = layout["pieces_to_draw"];
+  EXPECT_EQ(to_draw + layout["mirror_pairs"].get<std::size_t>(), pieces);
+  EXPECT_LE(static_cast<double>(to_draw), 0.6 * static_cast<double>(pieces));
+  EXPECT_EQ(report["sheet"]["pattern_pieces"].get<std::size_t>(), to_draw);  // a pair drawn once
+  EXPECT_LE(report["pieces"]["worst_delta"].get<double>(), 0.05);
+  EXPECT_EQ(report["pieces"]["flipped_faces"].get<std::size_t>(), 0u);
+  EXPECT_LE(report["sheet"]["worst_seam_mismatch"].get<double>(), 0.005);
+  EXPECT_TRUE(report["sheet"]["pieces_disjoint"].get<bool>());
 
-  ASSERT_EQ(run_tool(test::data_path("elephant.off") + " -o " + dir.file("e") + " --stop-after seams", dir).status, 0);
+  // Not symmetric: the output of --symmetry off, byte for byte.
+  ASSERT_EQ(run_tool(test::data_path("elephant.off") + " -o " + dir.file("e") + " --size 30cm", dir).status, 0);
+  ASSERT_EQ(run_tool(test::data_path("elephant.off") + " -o " + dir.file("e_off") + " --size 30cm --symmetry off", dir)
+                .status, 0);
   const auto elephant = nlohmann::json::parse(read_file(dir.file("e") + "/report.json"))["symmetry"];
   EXPECT_FALSE(elephant["symmetric"].get<bool>());
+  EXPECT_FALSE(elephant["layout_made_symmetric"].get<bool>());
   EXPECT_GT(elephant["residual"].get<double>(), elephant["max_residual"].get<double>());
-  EXPECT_FALSE(elephant.contains("layout"));  // no pieces
+  for (const char* file : {"patterns.obj", "segmentation.ply", "seams.polylines.txt", "patterns.svg"})
+    EXPECT_EQ(read_file(dir.file("e") + "/" + file), read_file(dir.file("e_off") + "/" + file)) << file;
 
   ASSERT_EQ(run_tool(test::data_path("triceratops.off") + " -o " + dir.file("off") + " --stop-after seams --symmetry off",
                      dir).status, 0);
@@ -786,6 +807,7 @@ TEST(Tool, ReportsTheMirrorPlaneAndHowMuchOfTheLayoutMirrors) {
   const auto x = nlohmann::json::parse(read_file(dir.file("x") + "/report.json"))["symmetry"];
   ASSERT_EQ(x["candidates"].size(), 1u);
   EXPECT_NEAR(std::abs(x["candidates"][0]["start_normal"][0].get<double>()), 1.0, 1e-9);
+  EXPECT_FALSE(x["layout_made_symmetric"].get<bool>());  // only for the whole pipeline
 
   EXPECT_EQ(run_tool(test::data_path("triceratops.off") + " -o " + dir.file("w") + " --symmetry w", dir).status, 2);
 }

@@ -26,6 +26,7 @@
 #include <plushseg/local_seams.h>
 #include <plushseg/errors.h>
 #include <plushseg/mesh_preparation.h>
+#include <plushseg/mirror_halves.h>
 #include <plushseg/mirror_symmetry.h>
 #include <plushseg/outline_teeth.h>
 #include <plushseg/internal/cheapest_path.h>
@@ -283,6 +284,17 @@ PLUSHSEG_DECL Final_flattening_result finalize_flattening(Prepared_mesh& prepare
                                                    std::vector<Flattened_patch>& pieces,
                                                    const Developable_patch_options& patch_options,
                                                    Final_flattening_options options = {});
+
+/// After mirror_kept_half(): each piece and its mirror image that meet along the mirror plane
+/// become one piece, its own mirror image (a head gusset, a belly), where their union is a
+/// disc whose fresh layout (LSCM, then ARAP with every seam side pulled to its 3D length, as
+/// the final flattening equalises) passes the test and has every side within half the allowed
+/// mismatch. The plane stays a seam only where a merge fails. Pieces keep their order, a
+/// union in its first piece's place. Updates "e:seam", "v:seam", "e:hard_seam" and "f:patch".
+/// Returns the pairs merged.
+PLUSHSEG_DECL std::size_t merge_mirror_pairs(Prepared_mesh& prepared, std::vector<Flattened_patch>& pieces,
+                                             const Developable_patch_options& patch_options,
+                                             Final_flattening_options options = {});
 
 }  // namespace plushseg
 

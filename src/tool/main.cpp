@@ -81,6 +81,7 @@ struct Command_line {
   std::string page = "a4";
   std::string up = "y";
   std::string symmetry = "auto";
+  bool merge_mirror_pairs = true;
 };
 
 // CLI11's NonNegativeNumber prints the largest double in its message; say it plainly.
@@ -270,6 +271,10 @@ void add_options(CLI::App& app, Command_line& cl) {
                  "layout does; the layout is not made symmetric yet")
       ->check(CLI::IsMember({"auto", "off", "x", "y", "z"}))
       ->capture_default_str();
+  app.add_option("--merge-mirror-pairs", cl.merge_mirror_pairs,
+                 "With a symmetric layout, merge each piece with its mirror image across the centre seam "
+                 "where the union passes the test: one piece cut once instead of two")
+      ->capture_default_str();
   app.add_option("--up", cl.up,
                  "The toy's up axis in the file: grain lines follow it, pictures stand on it")
       ->check(CLI::IsMember({"x", "y", "z", "-x", "-y", "-z"}))
@@ -402,7 +407,6 @@ int run(Command_line& cl) {
     symmetry = plushseg::find_mirror_symmetry(prepared.mesh, mirror_options);
     symmetry_seconds = std::chrono::duration<double>(clock::now() - symmetry_start).count();
   }
-
   // The sheet's scale, known before the pieces are: no piece may be narrower than twice the
   // seam allowance at the size it will be sewn.
   plushseg::io::Sheet_options sheet_options;
@@ -424,6 +428,31 @@ int run(Command_line& cl) {
   // along the toy's own axes (the working frame), the sheet's scale from the file's axes.
   cl.removal.removal.min_piece_width =
       2 * sheet_options.allowance * working_extent(prepared) / (input_extent(prepared) * millimetres_per_working_unit);
+
+  // A symmetric toy is cut on a symmetric mesh, one half and its mirror image, with the plane
+  // a hard seam (as the input's label boundaries are); the kept half's pieces are mirrored
+  // at the end (mirror_halves.h).
+  std::optional<plushseg::Mirror_half_report> halves;
+  std::size_t merged_mirror_pairs = 0;
+  std::string symmetry_note;
+  if (symmetry && !symmetry->symmetric) {
+    symmetry_note = "the surface is not symmetric enough: residual over max_residual";
+  } else if (symmetry && cl.stop_after != "removal") {
+    symmetry_note = "made symmetric only for the whole pipeline (--stop-after removal)";
+  } else if (symmetry && !cl.seams_file.empty()) {
+    symmetry_note = "not with --seams: its chains of input vertices lie partly on the half the mirror image replaces";
+  } else if (symmetry) {
+    const auto halves_start = clock::now();
+    try {
+      plushseg::Mirror_half_report counts;
+      prepared = plushseg::make_mirror_symmetric(prepared, symmetry->plane, {}, &counts);
+      halves = counts;
+      cl.structural.label_seams = true;
+    } catch (const plushseg::Topology_error& e) {
+      symmetry_note = std::string("the halves could not be made into one mesh: ") + e.what();
+    }
+    symmetry_seconds += std::chrono::duration<double>(clock::now() - halves_start).count();
+  }
 
   // Large inputs are segmented on a simplified copy and their pieces carried back.
   std::optional<plushseg::Prepared_mesh> simplified;
@@ -563,6 +592,38 @@ int run(Command_line& cl) {
     if (!removal || !cl.final_teeth) final_options.teeth_reweight_rounds = 0;
     final_options.dissolve_scraps = cl.removal.removal.dissolve_scraps;
     finalized = plushseg::finalize_flattening(prepared, seams, pieces, merging, final_options);
+    if (halves) {
+      const auto mirror_start = clock::now();
+      const plushseg::Mirror_half_remap remap = plushseg::mirror_kept_half(prepared, symmetry->plane, pieces);
+      if (cl.merge_mirror_pairs) merged_mirror_pairs = plushseg::merge_mirror_pairs(prepared, pieces, merging, final_options);
+      std::vector<bool> carried(mesh.number_of_edges(), false);
+      for (std::size_t e = 0; e < initial_seams.size() && e < remap.edge.size(); ++e)
+        if (initial_seams[e])
+          for (plushseg::Edge_index image : {remap.edge[e], remap.mirror_edge[e]})
+            if (image != plushseg::Edge_index()) carried[image] = true;
+      initial_seams = std::move(carried);
+      // The scraps left, by their faces: the kept half's and their images.
+      std::vector<plushseg::Scrap_left> scraps;
+      for (const plushseg::Scrap_left& left : finalized.scraps_left) {
+        if (left.faces.empty() || remap.face[left.faces.front()] == plushseg::Face_index()) continue;
+        for (const auto* image : {&remap.face, &remap.mirror_face}) {
+          plushseg::Scrap_left carried = left;
+          for (plushseg::Face_index& f : carried.faces) f = (*image)[f];
+          if (left.neighbour_face != plushseg::Face_index()) carried.neighbour_face = (*image)[left.neighbour_face];
+          scraps.push_back(std::move(carried));
+        }
+      }
+      finalized.scraps_left = std::move(scraps);
+      std::vector<plushseg::Vertex_index> extrema;  // the kept half's
+      for (plushseg::Vertex_index v : seams.extrema)
+        if (remap.vertex[v] != plushseg::Vertex_index()) extrema.push_back(remap.vertex[v]);
+      seams.extrema = std::move(extrema);
+      seam_map = mesh.property_map<plushseg::Edge_index, bool>("e:seam").first;
+      patch = mesh.add_property_map<plushseg::Face_index, std::size_t>("f:patch", 0).first;
+      for (std::size_t k = 0; k < pieces.size(); ++k)
+        for (plushseg::Face_index f : pieces[k].faces) patch[f] = k;
+      symmetry_seconds += std::chrono::duration<double>(clock::now() - mirror_start).count();
+    }
     patches = pieces.size();
   }
   const auto write_start = clock::now();
@@ -652,6 +713,8 @@ int run(Command_line& cl) {
       symmetry_seconds += std::chrono::duration<double>(clock::now() - layout_start).count();
     }
     report["symmetry"] = plushseg::tool::symmetry_json(cl.symmetry, *symmetry, layout ? &*layout : nullptr,
+                                                       merged_mirror_pairs,
+                                                       halves ? &*halves : nullptr, symmetry_note,
                                                        prepared.normalization);
   } else {
     report["symmetry"] = {{"mode", "off"}};

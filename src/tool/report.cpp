@@ -299,7 +299,7 @@ Json final_flattening_json(const Final_flattening_result& r, const Pattern_check
 }
 
 Json symmetry_json(const std::string& mode, const Mirror_symmetry& symmetry, const Layout_symmetry* layout,
-                   const Normalization& normalization) {
+                   std::size_t merged_pairs, const Mirror_half_report* halves, const std::string& note, const Normalization& normalization) {
   auto vector = [](const Vector_3& v) { return Json::array({v.x(), v.y(), v.z()}); };
   // Working = scale · R (input − centre) with R's rows the axes: a working direction n is
   // Rᵀ n in the input.
@@ -327,7 +327,15 @@ Json symmetry_json(const std::string& mode, const Mirror_symmetry& symmetry, con
     candidates.push_back(x);
   }
   j["candidates"] = candidates;
-  j["layout_made_symmetric"] = false;
+  j["layout_made_symmetric"] = halves != nullptr;
+  if (halves)
+    j["halves"] = {{"kept_vertices", halves->kept_vertices},
+                   {"plane_vertices", halves->plane_vertices},
+                   {"snapped_vertices", halves->snapped_vertices},
+                   {"split_edges", halves->split_edges},
+                   {"kept_faces", halves->kept_faces},
+                   {"merged_mirror_pairs", merged_pairs}};
+  if (!note.empty()) j["note"] = note;
   if (layout)
     j["layout"] = {{"mirrored_area_fraction", layout->mirrored_area_fraction},
                    {"mirror_pairs", layout->mirror_pairs},

@@ -55,10 +55,11 @@ Json seam_curves_json(const Seam_curve_result& result);
 Json final_flattening_json(const Final_flattening_result& result, const Pattern_check& check,
                            const std::vector<Flattened_patch>& pieces);
 /// The mirror plane (input coordinates: its unit normal and the point of it nearest the
-/// working frame's centre), its residual and the decision, each start ICP refined, and, with
-/// the pieces, how much of the layout mirrors onto itself.
+/// working frame's centre), its residual and the decision, each start ICP refined, whether
+/// the layout was made symmetric (`halves`: the cut that made the mesh so) or why not
+/// (`note`), and, with the pieces, how much of the layout mirrors onto itself.
 Json symmetry_json(const std::string& mode, const Mirror_symmetry& symmetry, const Layout_symmetry* layout,
-                   const Normalization& normalization);
+                   std::size_t merged_pairs, const Mirror_half_report* halves, const std::string& note, const Normalization& normalization);
 /// The sewing sheet: units, scale, allowance, size, pages, pieces with their cut counts.
 Json sheet_json(const io::Pattern_sheet& sheet, const io::Sheet_options& options, const io::Page_format& page,
                 std::size_t pages);

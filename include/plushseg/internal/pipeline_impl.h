@@ -508,4 +508,68 @@ PLUSHSEG_DECL Final_flattening_result finalize_flattening(Prepared_mesh& prepare
   return result;
 }
 
+PLUSHSEG_DECL std::size_t merge_mirror_pairs(Prepared_mesh& prepared, std::vector<Flattened_patch>& pieces,
+                                             const Developable_patch_options& patch_options,
+                                             Final_flattening_options options) {
+  Surface_mesh& mesh = prepared.mesh;
+  const internal::Seam_maps m(mesh);
+  options.test = internal::stage_test(patch_options);
+  const auto side = internal::required_property_map<Face_index, int>(mesh, internal::mirror_side_name());
+  std::vector<std::size_t> piece_of(mesh.number_of_faces(), pieces.size());
+  for (std::size_t k = 0; k < pieces.size(); ++k)
+    for (Face_index f : pieces[k].faces) piece_of[f] = k;
+  // Each piece of the kept half and the piece across the plane from it, if that is its image:
+  // the one that holds the image of its faces (mirror_kept_half() puts it right after).
+  std::vector<char> gone(pieces.size(), 0);
+  std::size_t merged = 0;
+  for (std::size_t a = 0; a + 1 < pieces.size(); ++a) {
+    const std::size_t b = a + 1;
+    if (gone[a] || gone[b] || side[pieces[a].faces.front()] != 0 || side[pieces[b].faces.front()] != 1 ||
+        pieces[a].faces.size() != pieces[b].faces.size())
+      continue;
+    std::vector<Edge_index> shared;
+    for (Face_index f : pieces[a].faces)
+      for (Halfedge_index h : CGAL::halfedges_around_face(mesh.halfedge(f), mesh)) {
+        const Halfedge_index o = mesh.opposite(h);
+        if (!mesh.is_border(o) && piece_of[mesh.face(o)] == b) shared.push_back(mesh.edge(h));
+      }
+    if (shared.empty()) continue;
+    for (Edge_index e : shared) {
+      m.hard[e] = false;
+      set_seam(mesh, m.seams, m.seam_vertices, e, false);
+    }
+    std::vector<Face_index> faces = pieces[a].faces;
+    faces.insert(faces.end(), pieces[b].faces.begin(), pieces[b].faces.end());
+    const Patch_view view(mesh, m.seams, m.seam_vertices, faces);
+    bool taken = false;
+    if (view.is_disc()) {
+      const Patch_geometry g(view);
+      const Flattening start = flatten_lscm(view, g);
+      bool flattened = false;
+      if (start.ok) {
+        Developability_result r = internal::equalised_layout(view, start.uv, options, flattened);
+        if (r.passes && worst_run_error(boundary_run_targets(view), r.uv) <= options.max_mismatch / 2) {
+          r.tester = pieces[a].tester;
+          pieces[a] = make_flattened_patch(view, std::move(faces), std::move(r), pieces[a].area + pieces[b].area);
+          gone[b] = 1;
+          for (Face_index f : pieces[a].faces) piece_of[f] = a;
+          taken = true;
+          ++merged;
+        }
+      }
+    }
+    if (!taken)
+      for (Edge_index e : shared) {
+        m.hard[e] = true;
+        set_seam(mesh, m.seams, m.seam_vertices, e, true);
+      }
+  }
+  std::vector<Flattened_patch> kept;
+  for (std::size_t k = 0; k < pieces.size(); ++k)
+    if (!gone[k]) kept.push_back(std::move(pieces[k]));
+  pieces = std::move(kept);
+  internal::label_faces_by_piece(mesh, pieces);
+  return merged;
+}
+
 }  // namespace plushseg

@@ -1,0 +1,470 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// A symmetric layout for a nearly symmetric toy, the way a pattern maker draws one: one half
+// of the surface, and its mirror image.
+//
+// make_mirror_symmetric() cuts the working mesh along the mirror plane (vertices close to it
+// moved onto it, the edges that cross it split, the faces cut), keeps the half on the
+// plane's positive side and adds that half's mirror image in place of the other, glued along
+// the plane. The shape changes by no more than the toy's asymmetry (Mirror_symmetry's
+// residual); the pieces are then found on it with the plane as a hard seam, so that no piece
+// crosses it. mirror_kept_half() ends the run: the pieces of the kept half stay, and the
+// other half is rebuilt as their mirror image, each piece's layout reflected. Every mirror
+// pair is then one outline drawn twice, both sides of the centre seam one length, and every
+// check holds on both halves because it holds on one.
+#pragma once
+
+#include <plushseg/errors.h>
+#include <plushseg/local_seams.h>
+#include <plushseg/mesh_preparation.h>
+#include <plushseg/mirror_symmetry.h>
+#include <plushseg/patch_view.h>
+#include <plushseg/seam_curves.h>
+#include <plushseg/simplification.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <type_traits>
+#include <string>
+#include <vector>
+
+namespace plushseg {
+
+struct Mirror_half_options {
+  /// Vertices nearer the plane than this share of their shortest edge move onto it, so the
+  /// cut makes no sliver where the plane passes close by a vertex.
+  double snap_fraction = 0.2;
+};
+
+struct Mirror_half_report {
+  std::size_t kept_vertices = 0;     ///< on the positive side, the plane's included
+  std::size_t plane_vertices = 0;    ///< on the plane: shared by both halves
+  std::size_t snapped_vertices = 0;  ///< moved onto the plane
+  std::size_t split_edges = 0;       ///< edges cut where they crossed the plane
+  std::size_t kept_faces = 0;        ///< the other half has as many
+};
+
+/// Where mirror_kept_half() put the elements of the mesh it rebuilt: per old element, the new
+/// one of the kept half and its mirror image (a vertex on the plane is its own image; a
+/// dropped element has neither: Surface_mesh's null index).
+struct Mirror_half_remap {
+  std::vector<Vertex_index> vertex, mirror_vertex;
+  std::vector<Edge_index> edge, mirror_edge;
+  std::vector<Face_index> face, mirror_face;
+};
+
+namespace internal {
+
+inline const char* mirror_side_name() { return "f:mirror_side"; }
+inline const char* mirror_input_face_name() { return "f:mirror_input_index"; }
+
+inline Face_index add_triangle(Surface_mesh& mesh, Vertex_index a, Vertex_index b, Vertex_index c) {
+  const Face_index f = mesh.add_face(a, b, c);
+  if (f == Surface_mesh::null_face())
+    throw Topology_error("mirror halves: the two halves do not glue into a manifold mesh");
+  return f;
+}
+
+inline Point_3 mirrored_input_point(const Normalization& frame, const Mirror_plane& plane, const Point_3& working) {
+  return frame.to_input(plane.reflect(working));
+}
+
+// A flattened piece on `target` whose faces are the images of `piece`'s faces on `source`
+// (`image` of each source face; `image_vertex` of each vertex, per source vertex index), its
+// layout carried corner by corner and reflected when `mirrored` (u → −u: the images' faces
+// turn the other way round, so the layout keeps its orientation).
+inline Flattened_patch carry_piece(const Surface_mesh& source, const Flattened_patch& piece, const Surface_mesh& target,
+                                   const std::vector<Face_index>& image, const std::vector<Vertex_index>& image_vertex,
+                                   bool mirrored) {
+  std::vector<Face_index> faces;
+  faces.reserve(piece.faces.size());
+  for (Face_index f : piece.faces) faces.push_back(image[f]);
+  const auto seams = target.property_map<Edge_index, bool>("e:seam").first;
+  const auto seam_vertices = target.property_map<Vertex_index, bool>("v:seam").first;
+  const Patch_view view(target, seams, seam_vertices, faces);
+  Flattened_patch out;
+  out.faces = faces;
+  out.uv.assign(view.number_of_wedges(), Eigen::Vector2d::Zero());
+  for (std::size_t i = 0; i < piece.faces.size(); ++i) {
+    const Halfedge_index h0 = source.halfedge(piece.faces[i]);
+    Halfedge_index h = h0;
+    for (int k = 0; k < 3; ++k, h = source.next(h)) {
+      const Vertex_index want = image_vertex[source.target(h)];
+      for (int j = 0; j < 3; ++j)
+        if (target.target(view.halfedges(i)[j]) == want) {
+          Eigen::Vector2d uv = piece.uv[static_cast<std::size_t>(piece.corner_wedges[i][k])];
+          if (mirrored) uv.x() = -uv.x();
+          out.uv[static_cast<std::size_t>(view.wedges(i)[j])] = uv;
+        }
+    }
+  }
+  for (std::size_t f = 0; f < view.number_of_faces(); ++f) out.corner_wedges.push_back(view.wedges(f));
+  for (std::size_t w = 0; w < view.number_of_wedges(); ++w) out.wedge_vertices.push_back(view.vertex(w));
+  out.delta = piece.delta;
+  out.area = piece.area;
+  out.flipped_faces = piece.flipped_faces;
+  out.tester = piece.tester;
+  return out;
+}
+
+// Copies every property map of the value types the stages use from `from` to `to`, element by
+// element through `source_of` (the element of `from` each element of `to` takes its values
+// from); maps named in `skip` are left to the caller.
+template <class Index, class SourceOf>
+void copy_property_maps(const Surface_mesh& from, Surface_mesh& to, SourceOf source_of,
+                        const std::vector<std::string>& skip) {
+  auto copy = [&](auto tag, const std::string& name) {
+    using T = decltype(tag);
+    const auto [old_map, found] = from.property_map<Index, T>(name);
+    if (!found) return false;
+    auto new_map = to.add_property_map<Index, T>(name, T()).first;
+    if constexpr (std::is_same_v<Index, Vertex_index>) {
+      for (Index x : to.vertices()) new_map[x] = old_map[source_of(x)];
+    } else if constexpr (std::is_same_v<Index, Edge_index>) {
+      for (Index x : to.edges()) new_map[x] = old_map[source_of(x)];
+    } else {
+      for (Index x : to.faces()) new_map[x] = old_map[source_of(x)];
+    }
+    return true;
+  };
+  for (const std::string& name : from.properties<Index>()) {
+    if (name.size() < 2 || name[1] != ':' || name == "v:point" || name == "v:connectivity" ||
+        name == "h:connectivity" || name == "f:connectivity" || name == "v:removed" || name == "e:removed" ||
+        name == "f:removed" || std::find(skip.begin(), skip.end(), name) != skip.end())
+      continue;
+    copy(double(), name) || copy(bool(), name) || copy(std::size_t(), name) || copy(int(), name) ||
+        copy(Point_3(), name);
+  }
+}
+
+}  // namespace internal
+
+/// The working mesh of `prepared` made mirror-symmetric across `plane` (see the file
+/// comment). The result keeps `prepared`'s frame, input points and counts; its vertices of
+/// the kept half keep their "v:input_index" and "v:input_point", the mirrored ones have none
+/// and their input point mirrored; every face keeps "f:input_index" (a mirrored face: the input
+/// face nearest its centre) and gets "f:mirror_side" (int: 0 kept, 1 mirrored) and
+/// "f:input_label" (the input's label times two plus the side: the plane is a label boundary,
+/// which Structural_seam_options::label_seams makes a hard seam).
+/// \throw Topology_error when the halves do not glue into a manifold mesh (a face lying in the
+///        plane, a half that touches the plane at a single vertex).
+/// \throw Invalid_argument when `prepared.mesh` has no faces or is not indexable.
+inline Prepared_mesh make_mirror_symmetric(const Prepared_mesh& prepared, const Mirror_plane& plane,
+                                           const Mirror_half_options& options = {},
+                                           Mirror_half_report* report = nullptr) {
+  internal::require_triangle_mesh(prepared.mesh, "make_mirror_symmetric");
+  Surface_mesh mesh = prepared.mesh;
+  Mirror_half_report counts;
+  // Which side every vertex is on (0: on the plane), the close ones moved onto it.
+  std::vector<double> shortest(mesh.number_of_vertices(), std::numeric_limits<double>::infinity());
+  for (Edge_index e : mesh.edges()) {
+    const Halfedge_index h = mesh.halfedge(e);
+    const double l = std::sqrt(CGAL::squared_distance(mesh.point(mesh.source(h)), mesh.point(mesh.target(h))));
+    for (Vertex_index v : {mesh.source(h), mesh.target(h)}) shortest[v] = std::min(shortest[v], l);
+  }
+  auto side = mesh.add_property_map<Vertex_index, int>("v:mirror_vertex_side", 0).first;
+  std::vector<double> distance(mesh.number_of_vertices());
+  for (Vertex_index v : mesh.vertices()) {
+    distance[v] = plane.signed_distance(mesh.point(v));
+    const bool close = std::abs(distance[v]) <= options.snap_fraction * shortest[v];
+    side[v] = close ? 0 : distance[v] > 0 ? 1 : -1;
+  }
+  // A face whose three corners would all move onto the plane would lie in it: its corner
+  // farthest from the plane stays where it is.
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (Face_index f : mesh.faces()) {
+      Vertex_index farthest;
+      double far = 0;
+      bool flat = true;
+      for (Vertex_index v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) {
+        flat = flat && side[v] == 0;
+        if (std::abs(distance[v]) > far) {
+          far = std::abs(distance[v]);
+          farthest = v;
+        }
+      }
+      if (!flat || far == 0) continue;
+      side[farthest] = distance[farthest] > 0 ? 1 : -1;
+      changed = true;
+    }
+  }
+  // The halves glue into a manifold mesh only where the surface crosses the plane: around a
+  // vertex on it, one run of faces on each side; along an edge in it, a face on each side. A
+  // vertex moved onto the plane where that does not hold stays where it is.
+  auto unsnap = [&](Vertex_index v) {
+    if (side[v] != 0 || distance[v] == 0) return false;
+    side[v] = distance[v] > 0 ? 1 : -1;
+    return true;
+  };
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (Vertex_index v : mesh.vertices()) {
+      if (side[v] != 0) continue;
+      int changes = 0, previous = 0, first = 0;
+      for (Vertex_index w : CGAL::vertices_around_target(mesh.halfedge(v), mesh)) {
+        if (side[w] == 0) continue;
+        if (first == 0) first = side[w];
+        if (previous != 0 && side[w] != previous) ++changes;
+        previous = side[w];
+      }
+      if (previous != 0 && first != previous) ++changes;
+      if (changes != 2) changed = unsnap(v) || changed;
+    }
+    for (Edge_index e : mesh.edges()) {
+      const Halfedge_index h = mesh.halfedge(e);
+      const Vertex_index a = mesh.source(h), b = mesh.target(h);
+      if (side[a] != 0 || side[b] != 0 || mesh.is_border(e)) continue;
+      const int s1 = side[mesh.target(mesh.next(h))], s2 = side[mesh.target(mesh.next(mesh.opposite(h)))];
+      if (s1 * s2 < 0) continue;
+      changed = (std::abs(distance[a]) >= std::abs(distance[b]) ? unsnap(a) || unsnap(b) : unsnap(b) || unsnap(a)) ||
+                changed;
+    }
+  }
+  auto moved_input_index = input_vertex_index_map(mesh);
+  auto moved_input_point = input_point_map(mesh);
+  for (Vertex_index v : mesh.vertices())
+    if (side[v] == 0 && distance[v] != 0) {
+      // Moved, it is no longer the input's vertex: written as one the cut added.
+      ++counts.snapped_vertices;
+      mesh.point(v) = mesh.point(v) - distance[v] * plane.normal;
+      moved_input_index[v] = std::numeric_limits<std::size_t>::max();
+      moved_input_point[v] = prepared.normalization.to_input(mesh.point(v));
+    }
+  // Split the crossing edges, then the faces they crossed, at the plane.
+  {
+    const internal::Element_maps maps(mesh);
+    std::vector<Edge_index> crossing;
+    for (Edge_index e : mesh.edges())
+      if (side[mesh.vertex(e, 0)] * side[mesh.vertex(e, 1)] < 0) crossing.push_back(e);
+    std::vector<Face_index> cut;
+    for (Edge_index e : crossing) {
+      const Halfedge_index h = mesh.halfedge(e);
+      const double da = plane.signed_distance(mesh.point(mesh.source(h)));
+      const double db = plane.signed_distance(mesh.point(mesh.target(h)));
+      for (Halfedge_index g : {h, mesh.opposite(h)})
+        if (!mesh.is_border(g)) cut.push_back(mesh.face(g));
+      const Vertex_index x = internal::split_edge_at(mesh, e, da / (da - db), maps);
+      mesh.point(x) = mesh.point(x) - plane.signed_distance(mesh.point(x)) * plane.normal;
+      side[x] = 0;
+      ++counts.split_edges;
+    }
+    std::sort(cut.begin(), cut.end());
+    cut.erase(std::unique(cut.begin(), cut.end()), cut.end());
+    internal::cut_faces_at_zero(mesh, cut, [&side](Vertex_index v) { return side[v]; }, maps);
+  }
+  // The kept half's faces, and which of its vertices lie on the plane.
+  std::vector<Face_index> kept;
+  for (Face_index f : mesh.faces()) {
+    int s = 0;
+    for (Vertex_index v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) s = s != 0 ? s : side[v];
+    if (s == 0) throw Topology_error("make_mirror_symmetric: a face lies in the mirror plane");
+    if (s > 0) kept.push_back(f);
+  }
+  if (kept.empty()) throw Topology_error("make_mirror_symmetric: nothing lies on the plane's positive side");
+  // The symmetric mesh: the kept vertices in their order, then the mirror images of those off
+  // the plane; the kept faces, then their images turned the other way round.
+  Prepared_mesh out;
+  out.normalization = prepared.normalization;
+  out.report = prepared.report;
+  out.label_names = prepared.label_names;
+  out.input_points = prepared.input_points;
+  Surface_mesh& sym = out.mesh;
+  std::vector<Vertex_index> image(mesh.number_of_vertices()), mirror(mesh.number_of_vertices());
+  std::vector<Vertex_index> source_vertex;
+  for (Face_index f : kept)
+    for (Vertex_index v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) image[v] = Vertex_index(0);
+  std::vector<Vertex_index> used;
+  for (Vertex_index v : mesh.vertices())
+    if (image[v] != Vertex_index()) used.push_back(v);
+  for (Vertex_index v : used) {
+    image[v] = sym.add_vertex(mesh.point(v));
+    source_vertex.push_back(v);
+  }
+  for (Vertex_index v : used) {
+    if (side[v] == 0) {
+      mirror[v] = image[v];
+      ++counts.plane_vertices;
+    } else {
+      mirror[v] = sym.add_vertex(plane.reflect(mesh.point(v)));
+      source_vertex.push_back(v);
+    }
+  }
+  counts.kept_vertices = used.size();
+  std::vector<Face_index> source_face;
+  for (Face_index f : kept) {
+    const Halfedge_index h = mesh.halfedge(f);
+    internal::add_triangle(sym, image[mesh.source(h)], image[mesh.target(h)], image[mesh.target(mesh.next(h))]);
+    source_face.push_back(f);
+  }
+  for (Face_index f : kept) {
+    const Halfedge_index h = mesh.halfedge(f);
+    internal::add_triangle(sym, mirror[mesh.source(h)], mirror[mesh.target(mesh.next(h))], mirror[mesh.target(h)]);
+    source_face.push_back(f);
+  }
+  counts.kept_faces = kept.size();
+  // Maps: the input's, with the mirrored half's own values.
+  const auto old_input_index = input_vertex_index_map(mesh);
+  const auto old_input_point = input_point_map(mesh);
+  auto input_index = sym.add_property_map<Vertex_index, std::size_t>("v:input_index").first;
+  auto input_point = sym.add_property_map<Vertex_index, Point_3>("v:input_point").first;
+  for (Vertex_index v : sym.vertices()) {
+    const Vertex_index s = source_vertex[v];
+    const bool is_image = v >= Vertex_index(static_cast<Surface_mesh::size_type>(used.size()));
+    input_index[v] = is_image ? std::numeric_limits<std::size_t>::max() : old_input_index[s];
+    input_point[v] = is_image ? internal::mirrored_input_point(out.normalization, plane, mesh.point(s))
+                              : old_input_point[s];
+  }
+  const auto old_input_face = input_face_index_map(mesh);
+  const auto [old_label, has_label] = mesh.property_map<Face_index, int>("f:input_label");
+  auto input_face = sym.add_property_map<Face_index, std::size_t>("f:input_index").first;
+  auto mirror_input_face = sym.add_property_map<Face_index, std::size_t>(internal::mirror_input_face_name()).first;
+  auto label = sym.add_property_map<Face_index, int>("f:input_label").first;
+  auto mirror_side = sym.add_property_map<Face_index, int>(internal::mirror_side_name()).first;
+  // The input face under each kept face's mirror image (for the mirrored faces, now and after
+  // the mesh is refined).
+  std::vector<Point_3> reflected;
+  for (Face_index f : kept) {
+    const Halfedge_index h = mesh.halfedge(f);
+    reflected.push_back(plane.reflect(CGAL::centroid(mesh.point(mesh.source(h)), mesh.point(mesh.target(h)),
+                                                     mesh.point(mesh.target(mesh.next(h))))));
+  }
+  const std::vector<Face_index> under = nearest_faces(prepared.mesh, reflected);
+  const auto original_input_face = input_face_index_map(prepared.mesh);
+  for (Face_index f : sym.faces()) {
+    const std::size_t k = static_cast<std::size_t>(f) % kept.size();
+    const bool is_image = static_cast<std::size_t>(f) >= kept.size();
+    const Face_index s = source_face[f];
+    mirror_input_face[f] = original_input_face[under[k]];
+    input_face[f] = is_image ? mirror_input_face[f] : old_input_face[s];
+    label[f] = 2 * (has_label ? std::max(old_label[s], 0) : 0) + (is_image ? 1 : 0);
+    mirror_side[f] = is_image ? 1 : 0;
+  }
+  if (report) *report = counts;
+  return out;
+}
+
+/// Ends a run on make_mirror_symmetric()'s mesh (refined since, with its "f:mirror_side"
+/// carried to the new faces): the mesh is rebuilt from the kept half and its mirror image, and
+/// `pieces` become the kept half's pieces, each followed by its mirror image. The maps of the
+/// kept half carry over; "v:input_index" of the images is none, their "v:input_point" mirrored,
+/// their "f:input_index" the input face under them.
+/// \throw Topology_error when a piece has faces on both sides or the halves do not glue.
+/// \throw Invalid_argument when the mesh has no "f:mirror_side".
+inline Mirror_half_remap mirror_kept_half(Prepared_mesh& prepared, const Mirror_plane& plane,
+                                          std::vector<Flattened_patch>& pieces) {
+  const Surface_mesh& mesh = prepared.mesh;
+  const auto side = internal::required_property_map<Face_index, int>(mesh, internal::mirror_side_name());
+  const auto mirror_input_face =
+      internal::required_property_map<Face_index, std::size_t>(mesh, internal::mirror_input_face_name());
+  std::vector<char> on_kept(mesh.number_of_vertices(), 0), on_other(mesh.number_of_vertices(), 0);
+  for (Face_index f : mesh.faces())
+    for (Vertex_index v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) (side[f] == 0 ? on_kept : on_other)[v] = 1;
+  Surface_mesh sym;
+  Mirror_half_remap remap;
+  remap.vertex.assign(mesh.number_of_vertices(), Vertex_index());
+  remap.mirror_vertex.assign(mesh.number_of_vertices(), Vertex_index());
+  std::vector<Vertex_index> source_vertex;
+  for (Vertex_index v : mesh.vertices())
+    if (on_kept[v]) {
+      remap.vertex[v] = sym.add_vertex(mesh.point(v));
+      source_vertex.push_back(v);
+    }
+  const std::size_t kept_vertices = source_vertex.size();
+  for (Vertex_index v : mesh.vertices())
+    if (on_kept[v]) {
+      if (on_other[v]) {
+        remap.mirror_vertex[v] = remap.vertex[v];
+      } else {
+        remap.mirror_vertex[v] = sym.add_vertex(plane.reflect(mesh.point(v)));
+        source_vertex.push_back(v);
+      }
+    }
+  std::vector<Face_index> kept, image(mesh.number_of_faces()), mirror_image(mesh.number_of_faces());
+  for (Face_index f : mesh.faces())
+    if (side[f] == 0) kept.push_back(f);
+  std::vector<Face_index> source_face;
+  for (Face_index f : kept) {
+    const Halfedge_index h = mesh.halfedge(f);
+    image[f] = internal::add_triangle(sym, remap.vertex[mesh.source(h)], remap.vertex[mesh.target(h)],
+                                      remap.vertex[mesh.target(mesh.next(h))]);
+    source_face.push_back(f);
+  }
+  for (Face_index f : kept) {
+    const Halfedge_index h = mesh.halfedge(f);
+    mirror_image[f] = internal::add_triangle(sym, remap.mirror_vertex[mesh.source(h)],
+                                             remap.mirror_vertex[mesh.target(mesh.next(h))],
+                                             remap.mirror_vertex[mesh.target(h)]);
+    source_face.push_back(f);
+  }
+  // Edges: each new edge from the kept edge it is (the image of).
+  std::vector<Vertex_index> preimage(sym.number_of_vertices());
+  for (Vertex_index v : sym.vertices()) preimage[v] = source_vertex[v];
+  auto source_edge = [&](Edge_index e) {
+    const Halfedge_index h = sym.halfedge(e);
+    return mesh.edge(mesh.halfedge(preimage[sym.source(h)], preimage[sym.target(h)]));
+  };
+  remap.edge.assign(mesh.number_of_edges(), Edge_index());
+  remap.mirror_edge.assign(mesh.number_of_edges(), Edge_index());
+  for (Edge_index e : sym.edges()) {
+    const Halfedge_index h = sym.halfedge(e);
+    const bool is_image = sym.source(h) >= Vertex_index(static_cast<Surface_mesh::size_type>(kept_vertices)) ||
+                          sym.target(h) >= Vertex_index(static_cast<Surface_mesh::size_type>(kept_vertices));
+    (is_image ? remap.mirror_edge : remap.edge)[source_edge(e)] = e;
+  }
+  // An edge on the plane is its own image.
+  for (Edge_index e : mesh.edges())
+    if (remap.edge[e] != Edge_index() && remap.mirror_edge[e] == Edge_index()) {
+      const Halfedge_index h = mesh.halfedge(e);
+      if (on_other[mesh.source(h)] && on_other[mesh.target(h)]) remap.mirror_edge[e] = remap.edge[e];
+    }
+  internal::copy_property_maps<Vertex_index>(mesh, sym, [&](Vertex_index v) { return source_vertex[v]; },
+                                             {"v:input_index", "v:input_point"});
+  internal::copy_property_maps<Edge_index>(mesh, sym, source_edge, {});
+  internal::copy_property_maps<Face_index>(mesh, sym, [&](Face_index f) { return source_face[f]; },
+                                           {"f:input_index", internal::mirror_side_name()});
+  const auto old_input_index = input_vertex_index_map(mesh);
+  const auto old_input_point = input_point_map(mesh);
+  auto input_index = sym.add_property_map<Vertex_index, std::size_t>("v:input_index").first;
+  auto input_point = sym.add_property_map<Vertex_index, Point_3>("v:input_point").first;
+  for (Vertex_index v : sym.vertices()) {
+    const bool is_image = v >= Vertex_index(static_cast<Surface_mesh::size_type>(kept_vertices));
+    const Vertex_index s = source_vertex[v];
+    input_index[v] = is_image ? std::numeric_limits<std::size_t>::max() : old_input_index[s];
+    input_point[v] = is_image ? internal::mirrored_input_point(prepared.normalization, plane, mesh.point(s))
+                              : old_input_point[s];
+  }
+  const auto old_input_face = input_face_index_map(mesh);
+  auto input_face = sym.add_property_map<Face_index, std::size_t>("f:input_index").first;
+  auto new_side = sym.add_property_map<Face_index, int>(internal::mirror_side_name()).first;
+  for (Face_index f : sym.faces()) {
+    const bool is_image = static_cast<std::size_t>(f) >= kept.size();
+    input_face[f] = is_image ? mirror_input_face[source_face[f]] : old_input_face[source_face[f]];
+    new_side[f] = is_image ? 1 : 0;
+  }
+  // The pieces of the kept half, each followed by its image.
+  std::vector<Flattened_patch> carried;
+  for (const Flattened_patch& piece : pieces) {
+    int piece_side = -1;
+    for (Face_index f : piece.faces) {
+      if (piece_side >= 0 && side[f] != piece_side)
+        throw Topology_error("mirror_kept_half: a piece has faces on both sides of the plane");
+      piece_side = side[f];
+    }
+    if (piece_side != 0) continue;
+    carried.push_back(internal::carry_piece(mesh, piece, sym, image, remap.vertex, false));
+    carried.push_back(internal::carry_piece(mesh, piece, sym, mirror_image, remap.mirror_vertex, true));
+  }
+  remap.face.assign(mesh.number_of_faces(), Face_index());
+  remap.mirror_face.assign(mesh.number_of_faces(), Face_index());
+  for (Face_index f : kept) {
+    remap.face[f] = image[f];
+    remap.mirror_face[f] = mirror_image[f];
+  }
+  prepared.mesh = std::move(sym);
+  pieces = std::move(carried);
+  return remap;
+}
+
+}  // namespace plushseg
