@@ -5,6 +5,7 @@
 #include <plushseg/mirror_halves.h>
 #include <plushseg/mirror_symmetry.h>
 
+#include <CGAL/boost/graph/copy_face_graph.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -260,11 +261,19 @@ TEST(MirrorHalves, TheHalvesCloseUpIntoAnExactlySymmetricSurface) {
                                        CGAL::centroid(mesh.point(mesh.source(i)), mesh.point(mesh.target(i)),
                                                       mesh.point(mesh.target(mesh.next(i))))),
                 0.0, 1e-20);
-    EXPECT_GT(b.plane.signed_distance(CGAL::centroid(mesh.point(mesh.source(h)), mesh.point(mesh.target(h)),
-                                                     mesh.point(mesh.target(mesh.next(h))))),
+    EXPECT_GT(b.report.kept_side * b.plane.signed_distance(CGAL::centroid(
+                                       mesh.point(mesh.source(h)), mesh.point(mesh.target(h)),
+                                       mesh.point(mesh.target(mesh.next(h))))),
               0.0);
   }
-  for (Face_index f : b.original.mesh.faces()) original_area += face_area(b.original.mesh, f);
+  // The larger half is kept.
+  double kept_area = 0;
+  for (Face_index f : b.original.mesh.faces()) {
+    original_area += face_area(b.original.mesh, f);
+    if (b.report.kept_side * b.plane.signed_distance(face_centroid(b.original.mesh, f)) > 0)
+      kept_area += face_area(b.original.mesh, f);
+  }
+  EXPECT_GE(kept_area, original_area / 2);
   EXPECT_NEAR(area / original_area, 1.0, 0.02);
   EXPECT_LT(find_mirror_symmetry(mesh).residual, 1e-6);
   // The input's vertices of the kept half keep their numbers; moved and mirrored ones have none.
@@ -275,7 +284,7 @@ TEST(MirrorHalves, TheHalvesCloseUpIntoAnExactlySymmetricSurface) {
     if (input_index[v] == std::numeric_limits<std::size_t>::max()) continue;
     ++from_input;
     EXPECT_EQ(input_point[v], b.original.input_points[input_index[v]]);
-    EXPECT_GE(b.plane.signed_distance(mesh.point(v)), 0.0);
+    EXPECT_GE(b.report.kept_side * b.plane.signed_distance(mesh.point(v)), 0.0);
   }
   EXPECT_GT(from_input, b.original.mesh.number_of_vertices() / 3);
   const auto input_face = input_face_index_map(mesh);
@@ -353,5 +362,21 @@ TEST(MirrorHalves, TheKeptHalfsPiecesAreCarriedAcross) {
     }
     EXPECT_NEAR(area_a, area_b, 1e-12 * area_a);
     EXPECT_EQ(a.delta, b.delta);
+  }
+}
+
+// A part of the toy on one side only (a small ball beside a big one) would be lost or
+// doubled: the halves are refused.
+TEST(MirrorHalves, KeepsEveryPartOfTheToyOrRefuses) {
+  Surface_mesh two = test::icosphere(1, 2);
+  const Surface_mesh small = test::icosphere(0.1, 1, Point_3(3, 0, 0));
+  CGAL::copy_face_graph(small, two);
+  const Prepared_mesh prepared = prepare_mesh(test::soup_of(two), Preparation_options{false});
+  Mirror_plane plane;  // x = 0: the small ball lies on the positive side
+  for (bool larger : {true, false}) {
+    Mirror_half_options options;
+    options.keep_larger_half = larger;
+    plane.normal = larger ? Vector_3(1, 0, 0) : Vector_3(-1, 0, 0);  // kept: with it, without it
+    EXPECT_THROW(make_mirror_symmetric(prepared, plane, options), Topology_error) << larger;
   }
 }

@@ -297,7 +297,7 @@ TEST(Tool, FullRunWritesATrueSizeSewingSheet) {
     }
   const double extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
   const double scale = sheet["millimetres_per_input_unit"].get<double>();
-  EXPECT_NEAR(scale * extent, 300.0, 1e-9);
+  EXPECT_NEAR(scale * extent, 300.0, 1e-5);  // its mirror image's points, rounded, are the sewn toy's
   double surface = 0;
   for (const auto& f : input.polygons) {
     const Vector_3 n = CGAL::cross_product(input.points[f[1]] - input.points[f[0]], input.points[f[2]] - input.points[f[0]]);

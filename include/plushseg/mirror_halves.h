@@ -35,10 +35,14 @@ struct Mirror_half_options {
   /// Vertices nearer the plane than this share of their shortest edge move onto it, so the
   /// cut makes no sliver where the plane passes close by a vertex.
   double snap_fraction = 0.2;
+  /// Keep the half with more surface (the one with the raised paw or the longer ear, whichever
+  /// way the plane's normal points); false: the half on the normal's side.
+  bool keep_larger_half = true;
 };
 
 struct Mirror_half_report {
-  std::size_t kept_vertices = 0;     ///< on the positive side, the plane's included
+  int kept_side = 1;                 ///< +1: the half on the plane normal's side, −1: the other
+  std::size_t kept_vertices = 0;     ///< the kept half's, the plane's included
   std::size_t plane_vertices = 0;    ///< on the plane: shared by both halves
   std::size_t snapped_vertices = 0;  ///< moved onto the plane
   std::size_t split_edges = 0;       ///< edges cut where they crossed the plane
@@ -64,6 +68,30 @@ inline Face_index add_triangle(Surface_mesh& mesh, Vertex_index a, Vertex_index 
   if (f == Surface_mesh::null_face())
     throw Topology_error("mirror halves: the two halves do not glue into a manifold mesh");
   return f;
+}
+
+// Edge-connected components of the faces.
+inline std::size_t count_face_components(const Surface_mesh& mesh) {
+  std::vector<char> seen(mesh.number_of_faces(), 0);
+  std::size_t components = 0;
+  std::vector<Face_index> stack;
+  for (Face_index start : mesh.faces()) {
+    if (seen[start]) continue;
+    ++components;
+    seen[start] = 1;
+    stack.assign(1, start);
+    while (!stack.empty()) {
+      const Face_index f = stack.back();
+      stack.pop_back();
+      for (Halfedge_index h : CGAL::halfedges_around_face(mesh.halfedge(f), mesh)) {
+        const Halfedge_index o = mesh.opposite(h);
+        if (mesh.is_border(o) || seen[mesh.face(o)]) continue;
+        seen[mesh.face(o)] = 1;
+        stack.push_back(mesh.face(o));
+      }
+    }
+  }
+  return components;
 }
 
 inline Point_3 mirrored_input_point(const Normalization& frame, const Mirror_plane& plane, const Point_3& working) {
@@ -141,14 +169,15 @@ void copy_property_maps(const Surface_mesh& from, Surface_mesh& to, SourceOf sou
 }  // namespace internal
 
 /// The working mesh of `prepared` made mirror-symmetric across `plane` (see the file
-/// comment). The result keeps `prepared`'s frame, input points and counts; its vertices of
+/// comment), the larger half kept (Mirror_half_options::keep_larger_half). The result keeps `prepared`'s frame, input points and counts; its vertices of
 /// the kept half keep their "v:input_index" and "v:input_point", the mirrored ones have none
 /// and their input point mirrored; every face keeps "f:input_index" (a mirrored face: the input
 /// face nearest its centre) and gets "f:mirror_side" (int: 0 kept, 1 mirrored) and
 /// "f:input_label" (the input's label times two plus the side: the plane is a label boundary,
 /// which Structural_seam_options::label_seams makes a hard seam).
 /// \throw Topology_error when the halves do not glue into a manifold mesh (a face lying in the
-///        plane, a half that touches the plane at a single vertex).
+///        plane, a half that touches the plane at a single vertex) or would not have as many
+///        parts (edge-connected components) as the toy.
 /// \throw Invalid_argument when `prepared.mesh` has no faces or is not indexable.
 inline Prepared_mesh make_mirror_symmetric(const Prepared_mesh& prepared, const Mirror_plane& plane,
                                            const Mirror_half_options& options = {},
@@ -156,6 +185,24 @@ inline Prepared_mesh make_mirror_symmetric(const Prepared_mesh& prepared, const 
   internal::require_triangle_mesh(prepared.mesh, "make_mirror_symmetric");
   Surface_mesh mesh = prepared.mesh;
   Mirror_half_report counts;
+  if (options.keep_larger_half) {
+    double positive = 0, negative = 0;
+    for (Face_index f : mesh.faces()) {
+      const Halfedge_index h = mesh.halfedge(f);
+      const Point_3 &a = mesh.point(mesh.source(h)), &b = mesh.point(mesh.target(h)),
+                    &c = mesh.point(mesh.target(mesh.next(h)));
+      (plane.signed_distance(CGAL::centroid(a, b, c)) > 0 ? positive : negative) +=
+          std::sqrt(CGAL::squared_area(a, b, c));
+    }
+    if (negative > positive) {  // keep that one: it is the positive side of the plane turned round
+      Mirror_plane turned{-plane.normal, -plane.offset};
+      Mirror_half_options as_given = options;
+      as_given.keep_larger_half = false;
+      Prepared_mesh out = make_mirror_symmetric(prepared, turned, as_given, report);
+      if (report) report->kept_side = -1;
+      return out;
+    }
+  }
   // Which side every vertex is on (0: on the plane), the close ones moved onto it.
   std::vector<double> shortest(mesh.number_of_vertices(), std::numeric_limits<double>::infinity());
   for (Edge_index e : mesh.edges()) {
@@ -304,6 +351,12 @@ inline Prepared_mesh make_mirror_symmetric(const Prepared_mesh& prepared, const 
     source_face.push_back(f);
   }
   counts.kept_faces = kept.size();
+  // A part of the toy wholly on the other side, with no image on this one (a badge on one
+  // cheek: too small to move the residual), would be lost.
+  const std::size_t parts = internal::count_face_components(prepared.mesh), now = internal::count_face_components(sym);
+  if (parts != now)
+    throw Topology_error("make_mirror_symmetric: the toy's " + std::to_string(parts) + " parts would become " +
+                         std::to_string(now));
   // Maps: the input's, with the mirrored half's own values.
   const auto old_input_index = input_vertex_index_map(mesh);
   const auto old_input_point = input_point_map(mesh);

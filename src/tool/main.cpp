@@ -407,31 +407,9 @@ int run(Command_line& cl) {
     symmetry = plushseg::find_mirror_symmetry(prepared.mesh, mirror_options);
     symmetry_seconds = std::chrono::duration<double>(clock::now() - symmetry_start).count();
   }
-  // The sheet's scale, known before the pieces are: no piece may be narrower than twice the
-  // seam allowance at the size it will be sewn.
-  plushseg::io::Sheet_options sheet_options;
-  std::string sheet_note;
-  if (!cl.size.empty()) {
-    sheet_options.millimetres_per_input_unit = *plushseg::tool::parse_length_mm(cl.size) / input_extent(prepared);
-  } else if (const double mm = input_extent(prepared); mm < 10 || mm > 5000) {
-    // File units taken as millimetres would make a toy nobody can sew (or print).
-    sheet_options.millimetres_per_input_unit = 300 / mm;
-    std::ostringstream note;
-    note << "in file units as millimetres the toy would be " << mm << " mm; drawn 300 mm instead (use --size)";
-    sheet_note = note.str();
-  }
-  sheet_options.allowance = *plushseg::tool::parse_length_mm(cl.allowance);
-  sheet_options.notch_spacing = *plushseg::tool::parse_length_mm(cl.notch_spacing);
-  const double millimetres_per_working_unit =
-      sheet_options.millimetres_per_input_unit / prepared.normalization.scale;
-  // The pieces must not depend on how the file is turned: the threshold comes from the extent
-  // along the toy's own axes (the working frame), the sheet's scale from the file's axes.
-  cl.removal.removal.min_piece_width =
-      2 * sheet_options.allowance * working_extent(prepared) / (input_extent(prepared) * millimetres_per_working_unit);
-
   // A symmetric toy is cut on a symmetric mesh, one half and its mirror image, with the plane
   // a hard seam (as the input's label boundaries are); the kept half's pieces are mirrored
-  // at the end (mirror_halves.h).
+  // at the end (mirror_halves.h). --size is the size of that toy, the one sewn.
   std::optional<plushseg::Mirror_half_report> halves;
   std::size_t merged_mirror_pairs = 0;
   std::string symmetry_note;
@@ -453,6 +431,28 @@ int run(Command_line& cl) {
     }
     symmetry_seconds += std::chrono::duration<double>(clock::now() - halves_start).count();
   }
+
+  // The sheet's scale, known before the pieces are: no piece may be narrower than twice the
+  // seam allowance at the size it will be sewn.
+  plushseg::io::Sheet_options sheet_options;
+  std::string sheet_note;
+  if (!cl.size.empty()) {
+    sheet_options.millimetres_per_input_unit = *plushseg::tool::parse_length_mm(cl.size) / input_extent(prepared);
+  } else if (const double mm = input_extent(prepared); mm < 10 || mm > 5000) {
+    // File units taken as millimetres would make a toy nobody can sew (or print).
+    sheet_options.millimetres_per_input_unit = 300 / mm;
+    std::ostringstream note;
+    note << "in file units as millimetres the toy would be " << mm << " mm; drawn 300 mm instead (use --size)";
+    sheet_note = note.str();
+  }
+  sheet_options.allowance = *plushseg::tool::parse_length_mm(cl.allowance);
+  sheet_options.notch_spacing = *plushseg::tool::parse_length_mm(cl.notch_spacing);
+  const double millimetres_per_working_unit =
+      sheet_options.millimetres_per_input_unit / prepared.normalization.scale;
+  // The pieces must not depend on how the file is turned: the threshold comes from the extent
+  // along the toy's own axes (the working frame), the sheet's scale from the file's axes.
+  cl.removal.removal.min_piece_width =
+      2 * sheet_options.allowance * working_extent(prepared) / (input_extent(prepared) * millimetres_per_working_unit);
 
   // Large inputs are segmented on a simplified copy and their pieces carried back.
   std::optional<plushseg::Prepared_mesh> simplified;

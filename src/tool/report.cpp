@@ -329,7 +329,8 @@ Json symmetry_json(const std::string& mode, const Mirror_symmetry& symmetry, con
   j["candidates"] = candidates;
   j["layout_made_symmetric"] = halves != nullptr;
   if (halves)
-    j["halves"] = {{"kept_vertices", halves->kept_vertices},
+    j["halves"] = {{"kept_side", halves->kept_side},
+                   {"kept_vertices", halves->kept_vertices},
                    {"plane_vertices", halves->plane_vertices},
                    {"snapped_vertices", halves->snapped_vertices},
                    {"split_edges", halves->split_edges},
