@@ -166,11 +166,78 @@ void copy_property_maps(const Surface_mesh& from, Surface_mesh& to, SourceOf sou
   }
 }
 
+// A mesh of the `kept` faces of `mesh` and their mirror images: the kept faces' vertices in
+// their order, then the images of those not `on_plane` (a vertex on the plane is its own
+// image); the kept faces in their order, then their images turned the other way round. The
+// images' "v:input_index" is none and their "v:input_point" mirrored; the kept vertices keep
+// theirs. Per element of the new mesh, the element of `mesh` it comes from.
+struct Mirror_glue {
+  Surface_mesh mesh;
+  std::vector<Vertex_index> source_vertex;
+  std::vector<Face_index> source_face;
+  std::vector<Vertex_index> vertex, mirror_vertex;  // per old vertex (null: not kept)
+  std::vector<Face_index> face, mirror_face;        // per old face
+  std::size_t kept_vertices = 0;
+  bool is_image(Vertex_index v) const { return static_cast<std::size_t>(v) >= kept_vertices; }
+  bool is_image(Face_index f) const { return static_cast<std::size_t>(f) * 2 >= mesh.number_of_faces(); }
+};
+
+template <class OnPlane>
+Mirror_glue glue_mirror_image(const Surface_mesh& mesh, const std::vector<Face_index>& kept, OnPlane on_plane,
+                              const Mirror_plane& plane, const Normalization& frame) {
+  Mirror_glue g;
+  Surface_mesh& sym = g.mesh;
+  std::vector<char> used(mesh.number_of_vertices(), 0);
+  for (Face_index f : kept)
+    for (Vertex_index v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) used[v] = 1;
+  g.vertex.assign(mesh.number_of_vertices(), Vertex_index());
+  g.mirror_vertex.assign(mesh.number_of_vertices(), Vertex_index());
+  for (Vertex_index v : mesh.vertices())
+    if (used[v]) {
+      g.vertex[v] = sym.add_vertex(mesh.point(v));
+      g.source_vertex.push_back(v);
+    }
+  g.kept_vertices = g.source_vertex.size();
+  for (Vertex_index v : mesh.vertices()) {
+    if (!used[v]) continue;
+    if (on_plane(v)) {
+      g.mirror_vertex[v] = g.vertex[v];
+    } else {
+      g.mirror_vertex[v] = sym.add_vertex(plane.reflect(mesh.point(v)));
+      g.source_vertex.push_back(v);
+    }
+  }
+  g.face.assign(mesh.number_of_faces(), Face_index());
+  g.mirror_face.assign(mesh.number_of_faces(), Face_index());
+  for (Face_index f : kept) {
+    const Halfedge_index h = mesh.halfedge(f);
+    g.face[f] = add_triangle(sym, g.vertex[mesh.source(h)], g.vertex[mesh.target(h)],
+                             g.vertex[mesh.target(mesh.next(h))]);
+    g.source_face.push_back(f);
+  }
+  for (Face_index f : kept) {
+    const Halfedge_index h = mesh.halfedge(f);
+    g.mirror_face[f] = add_triangle(sym, g.mirror_vertex[mesh.source(h)], g.mirror_vertex[mesh.target(mesh.next(h))],
+                                    g.mirror_vertex[mesh.target(h)]);
+    g.source_face.push_back(f);
+  }
+  const auto old_input_index = input_vertex_index_map(mesh);
+  const auto old_input_point = input_point_map(mesh);
+  auto input_index = sym.add_property_map<Vertex_index, std::size_t>("v:input_index").first;
+  auto input_point = sym.add_property_map<Vertex_index, Point_3>("v:input_point").first;
+  for (Vertex_index v : sym.vertices()) {
+    const Vertex_index s = g.source_vertex[v];
+    input_index[v] = g.is_image(v) ? std::numeric_limits<std::size_t>::max() : old_input_index[s];
+    input_point[v] = g.is_image(v) ? mirrored_input_point(frame, plane, mesh.point(s)) : old_input_point[s];
+  }
+  return g;
+}
+
 }  // namespace internal
 
 /// The working mesh of `prepared` made mirror-symmetric across `plane` (see the file
-/// comment), the larger half kept (Mirror_half_options::keep_larger_half). The result keeps `prepared`'s frame, input points and counts; its vertices of
-/// the kept half keep their "v:input_index" and "v:input_point", the mirrored ones have none
+/// comment), the larger half kept (Mirror_half_options::keep_larger_half). The result keeps
+/// `prepared`'s frame, input points and counts; its vertices of the kept half keep their "v:input_index" and "v:input_point", the mirrored ones have none
 /// and their input point mirrored; every face keeps "f:input_index" (a mirrored face: the input
 /// face nearest its centre) and gets "f:mirror_side" (int: 0 kept, 1 mirrored) and
 /// "f:input_label" (the input's label times two plus the side: the plane is a label boundary,
@@ -189,10 +256,9 @@ inline Prepared_mesh make_mirror_symmetric(const Prepared_mesh& prepared, const 
     double positive = 0, negative = 0;
     for (Face_index f : mesh.faces()) {
       const Halfedge_index h = mesh.halfedge(f);
-      const Point_3 &a = mesh.point(mesh.source(h)), &b = mesh.point(mesh.target(h)),
-                    &c = mesh.point(mesh.target(mesh.next(h)));
-      (plane.signed_distance(CGAL::centroid(a, b, c)) > 0 ? positive : negative) +=
-          std::sqrt(CGAL::squared_area(a, b, c));
+      const Point_3 centre = CGAL::centroid(mesh.point(mesh.source(h)), mesh.point(mesh.target(h)),
+                                            mesh.point(mesh.target(mesh.next(h))));
+      (plane.signed_distance(centre) > 0 ? positive : negative) += internal::face_area(mesh, f);
     }
     if (negative > positive) {  // keep that one: it is the positive side of the plane turned round
       Mirror_plane turned{-plane.normal, -plane.offset};
@@ -310,46 +376,16 @@ inline Prepared_mesh make_mirror_symmetric(const Prepared_mesh& prepared, const 
     if (s > 0) kept.push_back(f);
   }
   if (kept.empty()) throw Topology_error("make_mirror_symmetric: nothing lies on the plane's positive side");
-  // The symmetric mesh: the kept vertices in their order, then the mirror images of those off
-  // the plane; the kept faces, then their images turned the other way round.
   Prepared_mesh out;
   out.normalization = prepared.normalization;
   out.report = prepared.report;
   out.label_names = prepared.label_names;
   out.input_points = prepared.input_points;
-  Surface_mesh& sym = out.mesh;
-  std::vector<Vertex_index> image(mesh.number_of_vertices()), mirror(mesh.number_of_vertices());
-  std::vector<Vertex_index> source_vertex;
-  for (Face_index f : kept)
-    for (Vertex_index v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) image[v] = Vertex_index(0);
-  std::vector<Vertex_index> used;
-  for (Vertex_index v : mesh.vertices())
-    if (image[v] != Vertex_index()) used.push_back(v);
-  for (Vertex_index v : used) {
-    image[v] = sym.add_vertex(mesh.point(v));
-    source_vertex.push_back(v);
-  }
-  for (Vertex_index v : used) {
-    if (side[v] == 0) {
-      mirror[v] = image[v];
-      ++counts.plane_vertices;
-    } else {
-      mirror[v] = sym.add_vertex(plane.reflect(mesh.point(v)));
-      source_vertex.push_back(v);
-    }
-  }
-  counts.kept_vertices = used.size();
-  std::vector<Face_index> source_face;
-  for (Face_index f : kept) {
-    const Halfedge_index h = mesh.halfedge(f);
-    internal::add_triangle(sym, image[mesh.source(h)], image[mesh.target(h)], image[mesh.target(mesh.next(h))]);
-    source_face.push_back(f);
-  }
-  for (Face_index f : kept) {
-    const Halfedge_index h = mesh.halfedge(f);
-    internal::add_triangle(sym, mirror[mesh.source(h)], mirror[mesh.target(mesh.next(h))], mirror[mesh.target(h)]);
-    source_face.push_back(f);
-  }
+  internal::Mirror_glue glue = internal::glue_mirror_image(
+      mesh, kept, [&side](Vertex_index v) { return side[v] == 0; }, plane, out.normalization);
+  Surface_mesh& sym = glue.mesh;
+  counts.kept_vertices = glue.kept_vertices;
+  counts.plane_vertices = 2 * glue.kept_vertices - sym.number_of_vertices();
   counts.kept_faces = kept.size();
   // A part of the toy wholly on the other side, with no image on this one (a badge on one
   // cheek: too small to move the residual), would be lost.
@@ -358,17 +394,6 @@ inline Prepared_mesh make_mirror_symmetric(const Prepared_mesh& prepared, const 
     throw Topology_error("make_mirror_symmetric: the toy's " + std::to_string(parts) + " parts would become " +
                          std::to_string(now));
   // Maps: the input's, with the mirrored half's own values.
-  const auto old_input_index = input_vertex_index_map(mesh);
-  const auto old_input_point = input_point_map(mesh);
-  auto input_index = sym.add_property_map<Vertex_index, std::size_t>("v:input_index").first;
-  auto input_point = sym.add_property_map<Vertex_index, Point_3>("v:input_point").first;
-  for (Vertex_index v : sym.vertices()) {
-    const Vertex_index s = source_vertex[v];
-    const bool is_image = v >= Vertex_index(static_cast<Surface_mesh::size_type>(used.size()));
-    input_index[v] = is_image ? std::numeric_limits<std::size_t>::max() : old_input_index[s];
-    input_point[v] = is_image ? internal::mirrored_input_point(out.normalization, plane, mesh.point(s))
-                              : old_input_point[s];
-  }
   const auto old_input_face = input_face_index_map(mesh);
   const auto [old_label, has_label] = mesh.property_map<Face_index, int>("f:input_label");
   auto input_face = sym.add_property_map<Face_index, std::size_t>("f:input_index").first;
@@ -387,13 +412,14 @@ inline Prepared_mesh make_mirror_symmetric(const Prepared_mesh& prepared, const 
   const auto original_input_face = input_face_index_map(prepared.mesh);
   for (Face_index f : sym.faces()) {
     const std::size_t k = static_cast<std::size_t>(f) % kept.size();
-    const bool is_image = static_cast<std::size_t>(f) >= kept.size();
-    const Face_index s = source_face[f];
+    const bool is_image = glue.is_image(f);
+    const Face_index s = glue.source_face[f];
     mirror_input_face[f] = original_input_face[under[k]];
     input_face[f] = is_image ? mirror_input_face[f] : old_input_face[s];
     label[f] = 2 * (has_label ? std::max(old_label[s], 0) : 0) + (is_image ? 1 : 0);
     mirror_side[f] = is_image ? 1 : 0;
   }
+  out.mesh = std::move(sym);
   if (report) *report = counts;
   return out;
 }
@@ -411,59 +437,31 @@ inline Mirror_half_remap mirror_kept_half(Prepared_mesh& prepared, const Mirror_
   const auto side = internal::required_property_map<Face_index, int>(mesh, internal::mirror_side_name());
   const auto mirror_input_face =
       internal::required_property_map<Face_index, std::size_t>(mesh, internal::mirror_input_face_name());
-  std::vector<char> on_kept(mesh.number_of_vertices(), 0), on_other(mesh.number_of_vertices(), 0);
+  std::vector<char> on_other(mesh.number_of_vertices(), 0);  // a kept vertex also here lies on the plane
   for (Face_index f : mesh.faces())
-    for (Vertex_index v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) (side[f] == 0 ? on_kept : on_other)[v] = 1;
-  Surface_mesh sym;
-  Mirror_half_remap remap;
-  remap.vertex.assign(mesh.number_of_vertices(), Vertex_index());
-  remap.mirror_vertex.assign(mesh.number_of_vertices(), Vertex_index());
-  std::vector<Vertex_index> source_vertex;
-  for (Vertex_index v : mesh.vertices())
-    if (on_kept[v]) {
-      remap.vertex[v] = sym.add_vertex(mesh.point(v));
-      source_vertex.push_back(v);
-    }
-  const std::size_t kept_vertices = source_vertex.size();
-  for (Vertex_index v : mesh.vertices())
-    if (on_kept[v]) {
-      if (on_other[v]) {
-        remap.mirror_vertex[v] = remap.vertex[v];
-      } else {
-        remap.mirror_vertex[v] = sym.add_vertex(plane.reflect(mesh.point(v)));
-        source_vertex.push_back(v);
-      }
-    }
-  std::vector<Face_index> kept, image(mesh.number_of_faces()), mirror_image(mesh.number_of_faces());
+    if (side[f] != 0)
+      for (Vertex_index v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) on_other[v] = 1;
+  std::vector<Face_index> kept;
   for (Face_index f : mesh.faces())
     if (side[f] == 0) kept.push_back(f);
-  std::vector<Face_index> source_face;
-  for (Face_index f : kept) {
-    const Halfedge_index h = mesh.halfedge(f);
-    image[f] = internal::add_triangle(sym, remap.vertex[mesh.source(h)], remap.vertex[mesh.target(h)],
-                                      remap.vertex[mesh.target(mesh.next(h))]);
-    source_face.push_back(f);
-  }
-  for (Face_index f : kept) {
-    const Halfedge_index h = mesh.halfedge(f);
-    mirror_image[f] = internal::add_triangle(sym, remap.mirror_vertex[mesh.source(h)],
-                                             remap.mirror_vertex[mesh.target(mesh.next(h))],
-                                             remap.mirror_vertex[mesh.target(h)]);
-    source_face.push_back(f);
-  }
+  internal::Mirror_glue glue = internal::glue_mirror_image(
+      mesh, kept, [&on_other](Vertex_index v) { return on_other[v] != 0; }, plane, prepared.normalization);
+  Surface_mesh& sym = glue.mesh;
+  const std::vector<Vertex_index>& source_vertex = glue.source_vertex;
+  const std::vector<Face_index>& source_face = glue.source_face;
+  Mirror_half_remap remap;
+  remap.vertex = glue.vertex;
+  remap.mirror_vertex = glue.mirror_vertex;
   // Edges: each new edge from the kept edge it is (the image of).
-  std::vector<Vertex_index> preimage(sym.number_of_vertices());
-  for (Vertex_index v : sym.vertices()) preimage[v] = source_vertex[v];
   auto source_edge = [&](Edge_index e) {
     const Halfedge_index h = sym.halfedge(e);
-    return mesh.edge(mesh.halfedge(preimage[sym.source(h)], preimage[sym.target(h)]));
+    return mesh.edge(mesh.halfedge(source_vertex[sym.source(h)], source_vertex[sym.target(h)]));
   };
   remap.edge.assign(mesh.number_of_edges(), Edge_index());
   remap.mirror_edge.assign(mesh.number_of_edges(), Edge_index());
   for (Edge_index e : sym.edges()) {
     const Halfedge_index h = sym.halfedge(e);
-    const bool is_image = sym.source(h) >= Vertex_index(static_cast<Surface_mesh::size_type>(kept_vertices)) ||
-                          sym.target(h) >= Vertex_index(static_cast<Surface_mesh::size_type>(kept_vertices));
+    const bool is_image = glue.is_image(sym.source(h)) || glue.is_image(sym.target(h));
     (is_image ? remap.mirror_edge : remap.edge)[source_edge(e)] = e;
   }
   // An edge on the plane is its own image.
@@ -477,24 +475,12 @@ inline Mirror_half_remap mirror_kept_half(Prepared_mesh& prepared, const Mirror_
   internal::copy_property_maps<Edge_index>(mesh, sym, source_edge, {});
   internal::copy_property_maps<Face_index>(mesh, sym, [&](Face_index f) { return source_face[f]; },
                                            {"f:input_index", internal::mirror_side_name()});
-  const auto old_input_index = input_vertex_index_map(mesh);
-  const auto old_input_point = input_point_map(mesh);
-  auto input_index = sym.add_property_map<Vertex_index, std::size_t>("v:input_index").first;
-  auto input_point = sym.add_property_map<Vertex_index, Point_3>("v:input_point").first;
-  for (Vertex_index v : sym.vertices()) {
-    const bool is_image = v >= Vertex_index(static_cast<Surface_mesh::size_type>(kept_vertices));
-    const Vertex_index s = source_vertex[v];
-    input_index[v] = is_image ? std::numeric_limits<std::size_t>::max() : old_input_index[s];
-    input_point[v] = is_image ? internal::mirrored_input_point(prepared.normalization, plane, mesh.point(s))
-                              : old_input_point[s];
-  }
   const auto old_input_face = input_face_index_map(mesh);
   auto input_face = sym.add_property_map<Face_index, std::size_t>("f:input_index").first;
   auto new_side = sym.add_property_map<Face_index, int>(internal::mirror_side_name()).first;
   for (Face_index f : sym.faces()) {
-    const bool is_image = static_cast<std::size_t>(f) >= kept.size();
-    input_face[f] = is_image ? mirror_input_face[source_face[f]] : old_input_face[source_face[f]];
-    new_side[f] = is_image ? 1 : 0;
+    input_face[f] = glue.is_image(f) ? mirror_input_face[source_face[f]] : old_input_face[source_face[f]];
+    new_side[f] = glue.is_image(f) ? 1 : 0;
   }
   // The pieces of the kept half, each followed by its image.
   std::vector<Flattened_patch> carried;
@@ -506,15 +492,11 @@ inline Mirror_half_remap mirror_kept_half(Prepared_mesh& prepared, const Mirror_
       piece_side = side[f];
     }
     if (piece_side != 0) continue;
-    carried.push_back(internal::carry_piece(mesh, piece, sym, image, remap.vertex, false));
-    carried.push_back(internal::carry_piece(mesh, piece, sym, mirror_image, remap.mirror_vertex, true));
+    carried.push_back(internal::carry_piece(mesh, piece, sym, glue.face, remap.vertex, false));
+    carried.push_back(internal::carry_piece(mesh, piece, sym, glue.mirror_face, remap.mirror_vertex, true));
   }
-  remap.face.assign(mesh.number_of_faces(), Face_index());
-  remap.mirror_face.assign(mesh.number_of_faces(), Face_index());
-  for (Face_index f : kept) {
-    remap.face[f] = image[f];
-    remap.mirror_face[f] = mirror_image[f];
-  }
+  remap.face = glue.face;
+  remap.mirror_face = glue.mirror_face;
   prepared.mesh = std::move(sym);
   pieces = std::move(carried);
   return remap;

@@ -268,7 +268,8 @@ void add_options(CLI::App& app, Command_line& cl) {
                  "Mirror plane of the toy: auto (found by reflective ICP from its principal axes), off, "
                  "or the input axis x, y or z its normal lies along (refined). report.json gives the plane, "
                  "how far the surface is from mirroring onto itself across it, and how much of the "
-                 "layout does; the layout is not made symmetric yet")
+                 "layout does. A symmetric toy is cut on one half and its mirror image: each piece has its "
+                 "image, drawn once and cut twice")
       ->check(CLI::IsMember({"auto", "off", "x", "y", "z"}))
       ->capture_default_str();
   app.add_option("--merge-mirror-pairs", cl.merge_mirror_pairs,
@@ -618,14 +619,16 @@ int run(Command_line& cl) {
       for (plushseg::Vertex_index v : seams.extrema)
         if (remap.vertex[v] != plushseg::Vertex_index()) extrema.push_back(remap.vertex[v]);
       seams.extrema = std::move(extrema);
+      plushseg::internal::label_faces_by_piece(mesh, pieces);  // the rebuilt mesh's maps
       seam_map = mesh.property_map<plushseg::Edge_index, bool>("e:seam").first;
-      patch = mesh.add_property_map<plushseg::Face_index, std::size_t>("f:patch", 0).first;
-      for (std::size_t k = 0; k < pieces.size(); ++k)
-        for (plushseg::Face_index f : pieces[k].faces) patch[f] = k;
+      patch = mesh.property_map<plushseg::Face_index, std::size_t>("f:patch").first;
       symmetry_seconds += std::chrono::duration<double>(clock::now() - mirror_start).count();
     }
     patches = pieces.size();
   }
+  std::vector<std::size_t> face_piece(mesh.number_of_faces(), 0);  // for the pictures and the symmetry
+  for (std::size_t k = 0; k < pieces.size(); ++k)
+    for (plushseg::Face_index f : pieces[k].faces) face_piece[f] = k;
   const auto write_start = clock::now();
   {
     auto file = out.create("seams.polylines.txt");
@@ -669,9 +672,6 @@ int run(Command_line& cl) {
       if (!file) throw std::runtime_error("cannot write patterns.pdf");
     }
     plushseg::internal::report_progress(progress, "pictures", 0.0);
-    std::vector<std::size_t> face_piece(mesh.number_of_faces(), 0);
-    for (std::size_t k = 0; k < pieces.size(); ++k)
-      for (plushseg::Face_index f : pieces[k].faces) face_piece[f] = k;
     std::ostringstream caption;
     caption << title << ": " << sheet.pieces.size() << " pattern pieces, " << sheet.pieces_to_cut
             << " to cut, largest extent " << std::lround(sheet_options.millimetres_per_input_unit * input_extent(prepared))
@@ -705,9 +705,6 @@ int run(Command_line& cl) {
     std::optional<plushseg::Layout_symmetry> layout;
     if (local) {
       const auto layout_start = clock::now();
-      std::vector<std::size_t> face_piece(mesh.number_of_faces(), 0);
-      for (std::size_t k = 0; k < pieces.size(); ++k)
-        for (plushseg::Face_index f : pieces[k].faces) face_piece[f] = k;
       layout = plushseg::measure_layout_symmetry(mesh, plushseg::mirror_faces(mesh, symmetry->plane), face_piece,
                                                  pieces.size());
       symmetry_seconds += std::chrono::duration<double>(clock::now() - layout_start).count();
