@@ -164,6 +164,34 @@ TEST(MirrorSymmetry, RejectsBadInput) {
 // The two halves on either side of the plane are one mirror pair: one piece to draw. The
 // triangles that are their own mirror images (a vertex on the plane, the other two mirroring
 // each other: 2 % of the triceratops) cannot be in both halves.
+// A ring mirrors onto itself across its own plane and across every plane through its axis;
+// the one it is drawn about cuts it along the shortest curve: two small circles through the
+// tube, not the ring's outer and inner circles.
+TEST(MirrorSymmetry, OfPlanesAsSymmetricTheShortestCutWins) {
+  const Surface_mesh mesh = load_mesh(test::data_path("torus.obj")).mesh;
+  const Mirror_symmetry s = find_mirror_symmetry(mesh);
+  EXPECT_TRUE(s.symmetric);
+  ASSERT_GE(s.candidates.size(), 2u);
+  // The ring's own plane cuts longest; the plane chosen is the candidate with the shortest cut.
+  double longest = 0, shortest = std::numeric_limits<double>::infinity(), chosen = 0, alignment = 0;
+  for (const Mirror_candidate& c : s.candidates) {
+    EXPECT_LT(c.residual, 1e-6);
+    longest = std::max(longest, c.cut_length);
+    shortest = std::min(shortest, c.cut_length);
+    if (std::abs(c.plane.normal * s.plane.normal) > alignment) {
+      alignment = std::abs(c.plane.normal * s.plane.normal);
+      chosen = c.cut_length;
+    }
+  }
+  EXPECT_GT(alignment, 1 - 1e-6);
+  EXPECT_NEAR(chosen, shortest, 1e-5 * shortest);
+  EXPECT_GT(longest, 3 * shortest);  // two circles of the tube against the ring's outer and inner
+  // Told to, the smallest residual wins: any plane, as they are all exact.
+  Mirror_symmetry_options smallest_residual;
+  smallest_residual.tie_residual_share = -1;
+  EXPECT_TRUE(find_mirror_symmetry(mesh, smallest_residual).symmetric);
+}
+
 TEST(LayoutSymmetry, TheTwoHalvesAreAMirrorPair) {
   const Surface_mesh& mesh = triceratops().mesh;
   const Mirror_plane plane = find_mirror_symmetry(mesh).plane;

@@ -54,6 +54,13 @@ struct Mirror_symmetry_options {
   std::size_t screen_samples = 400;
   std::size_t icp_samples = 2000;
   std::size_t residual_samples = 10000;
+  /// Of the candidates within this share of max_residual of the best (all symmetric), the
+  /// one whose plane cuts the surface along the shortest curve wins: its centre seam is the
+  /// shortest. A shape with several planes of symmetry has one the toy is drawn about: a ring,
+  /// about a plane through its axis (two small circles), not the ring's own plane (two large
+  /// ones: torus 16 pieces instead of 10); a toy with one plane is unaffected. Negative: the
+  /// smallest residual wins.
+  double tie_residual_share = 0.25;
 };
 
 /// One start of find_mirror_symmetry() and where ICP took it (on the screening samples).
@@ -63,10 +70,14 @@ struct Mirror_candidate {
   /// As Mirror_symmetry::residual, on the screening samples.
   double residual = std::numeric_limits<double>::infinity();
   std::size_t iterations = 0;
+  /// Length of the curve where the plane cuts the surface, over the bounding-box diagonal.
+  double cut_length = 0;
 };
 
 struct Mirror_symmetry {
-  Mirror_plane plane;  ///< the candidate with the smallest residual
+  /// The candidate with the smallest residual, or of those as symmetric, the shortest cut
+  /// (Mirror_symmetry_options::tie_residual_share).
+  Mirror_plane plane;
   /// Area-weighted RMS distance from a vertex's mirror image to the surface, over the
   /// bounding-box diagonal: 0 for an exactly symmetric shape, whatever its triangulation.
   double residual = std::numeric_limits<double>::infinity();

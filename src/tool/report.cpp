@@ -324,6 +324,7 @@ Json symmetry_json(const std::string& mode, const Mirror_symmetry& symmetry, con
     x["start_normal"] = vector(input_direction(c.start_normal));
     x["residual"] = c.residual;
     x["iterations"] = c.iterations;
+    x["cut_length"] = c.cut_length;
     candidates.push_back(x);
   }
   j["candidates"] = candidates;

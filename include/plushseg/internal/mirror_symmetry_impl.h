@@ -192,6 +192,22 @@ inline void check_mirror_options(const Mirror_symmetry_options& o) {
       throw Invalid_argument("find_mirror_symmetry: a start normal is zero or not finite");
 }
 
+// Length of the curve where `plane` cuts the surface: per face, the segment between the
+// points where its edges cross the plane.
+inline double plane_cut_length(const Surface_mesh& mesh, const Mirror_plane& plane) {
+  double length = 0;
+  for (Face_index f : mesh.faces()) {
+    std::vector<Point_3> crossing;
+    for (Halfedge_index h : CGAL::halfedges_around_face(mesh.halfedge(f), mesh)) {
+      const Point_3 &p = mesh.point(mesh.source(h)), &q = mesh.point(mesh.target(h));
+      const double dp = plane.signed_distance(p), dq = plane.signed_distance(q);
+      if ((dp < 0) != (dq < 0)) crossing.push_back(p + (dp / (dp - dq)) * (q - p));
+    }
+    if (crossing.size() == 2) length += std::sqrt(CGAL::squared_distance(crossing[0], crossing[1]));
+  }
+  return length;
+}
+
 }  // namespace internal
 
 PLUSHSEG_DECL Mirror_symmetry find_mirror_symmetry(const Surface_mesh& mesh, const Mirror_symmetry_options& options) {
@@ -244,11 +260,21 @@ PLUSHSEG_DECL Mirror_symmetry find_mirror_symmetry(const Surface_mesh& mesh, con
     Mirror_candidate candidate =
         internal::refine_mirror_plane(mesh, tree, screen, Mirror_plane{n, n * c}, options, diagonal);
     candidate.start_normal = n;
+    candidate.cut_length = internal::plane_cut_length(mesh, candidate.plane) / diagonal;
     if (candidate.residual < result.residual) {
       result.residual = candidate.residual;
       result.plane = candidate.plane;
     }
     result.candidates.push_back(candidate);
+  }
+  if (options.tie_residual_share >= 0 && result.residual <= options.max_residual) {
+    const double tied = std::min(options.max_residual, result.residual + options.tie_residual_share * options.max_residual);
+    double shortest = std::numeric_limits<double>::infinity();
+    for (const Mirror_candidate& candidate : result.candidates)
+      if (candidate.residual <= tied && candidate.cut_length < shortest * (1 - 1e-6)) {
+        shortest = candidate.cut_length;
+        result.plane = candidate.plane;
+      }
   }
   // The winner refined on more of the surface, and measured on more again.
   result.plane = internal::refine_mirror_plane(mesh, tree, icp, result.plane, options, diagonal).plane;
