@@ -4,6 +4,7 @@
 #include <plushseg/mesh_preparation.h>
 #include <plushseg/mirror_halves.h>
 #include <plushseg/mirror_symmetry.h>
+#include <plushseg/pipeline.h>
 
 #include <CGAL/boost/graph/copy_face_graph.h>
 #include <gtest/gtest.h>
@@ -328,16 +329,78 @@ TEST(MirrorHalves, TheCutMakesNoSliver) {
   EXPECT_GE(after, std::min(before, M_PI / 180));
 }
 
+namespace {
+
+// The pieces labelled 0 … count − 1 (seams, hard on the plane, between different labels),
+// each laid out by LSCM; every piece must be a disc.
+std::vector<Flattened_patch> pieces_of(Surface_mesh& mesh, const std::vector<std::size_t>& label, std::size_t count) {
+  const internal::Seam_maps m(mesh);
+  const auto side = mesh.property_map<Face_index, int>("f:mirror_side").first;
+  for (Edge_index e : mesh.edges()) {
+    const Face_index f = mesh.face(mesh.halfedge(e, 0)), g = mesh.face(mesh.halfedge(e, 1));
+    if (label[f] == label[g]) continue;
+    set_seam(mesh, m.seams, m.seam_vertices, e, true);
+    m.hard[e] = side[f] != side[g];
+  }
+  std::vector<Flattened_patch> pieces;
+  for (std::size_t l = 0; l < count; ++l) {
+    std::vector<Face_index> faces;
+    for (Face_index f : mesh.faces())
+      if (label[f] == l) faces.push_back(f);
+    const Patch_view view(mesh, m.seams, m.seam_vertices, faces);
+    EXPECT_TRUE(view.is_disc()) << l;
+    const Patch_geometry g(view);
+    Developability_result r;
+    r.uv = flatten_lscm(view, g).uv;
+    measure_flattening(view, g, Developability_options{}, r);
+    EXPECT_EQ(r.flipped_faces, 0u) << l;
+    pieces.push_back(make_flattened_patch(view, faces, std::move(r)));
+  }
+  return pieces;
+}
+
+// A sphere cut off the centre (x = 0.1) and mirrored: a lens of two caps.
+Prepared_mesh lens(Mirror_plane& plane) {
+  plane.normal = Vector_3(1, 0, 0);
+  plane.offset = 0.1;
+  return make_mirror_symmetric(prepare_mesh(test::soup_of(test::icosphere(1, 3)), Preparation_options{false}), plane);
+}
+
+// A closed cone (apex (0, 0, 1), base of radius 1 at z = 0), `rings` rings of `segments`
+// vertices on its side and on its base: the plane x = 0 runs along two of its generators.
+Surface_mesh cone(int rings, int segments) {
+  Surface_mesh mesh;
+  const Vertex_index apex = mesh.add_vertex(Point_3(0, 0, 1)), centre = mesh.add_vertex(Point_3(0, 0, 0));
+  std::vector<std::vector<Vertex_index>> ring(2 * static_cast<std::size_t>(rings));  // side 1 … rings, base
+  for (int k = 1; k < 2 * rings; ++k) {
+    const double r = k <= rings ? double(k) / rings : double(2 * rings - k) / rings;
+    const double z = k <= rings ? 1 - double(k) / rings : 0;
+    for (int i = 0; i < segments; ++i) {
+      const double a = 2 * M_PI * i / segments;
+      ring[static_cast<std::size_t>(k)].push_back(mesh.add_vertex(Point_3(r * std::cos(a), r * std::sin(a), z)));
+    }
+  }
+  const auto n = static_cast<std::size_t>(segments);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t j = (i + 1) % n;
+    mesh.add_face(apex, ring[1][i], ring[1][j]);
+    mesh.add_face(centre, ring.back()[j], ring.back()[i]);
+    for (std::size_t k = 1; k + 1 < ring.size(); ++k) {
+      mesh.add_face(ring[k][i], ring[k + 1][i], ring[k + 1][j]);
+      mesh.add_face(ring[k][i], ring[k + 1][j], ring[k][j]);
+    }
+  }
+  return mesh;
+}
+
+}  // namespace
+
 // The pieces of the kept half, each followed by its image with its layout reflected: as large
 // in the plane, no face flipped, the mesh rebuilt around them closed; the plane cut through
 // faces (0.1 off the sphere's centre) and the lens mirrors onto itself.
 TEST(MirrorHalves, TheKeptHalfsPiecesAreCarriedAcross) {
-  // A sphere cut off the centre and mirrored: a lens of two caps.
   Mirror_plane plane;
-  plane.normal = Vector_3(1, 0, 0);
-  plane.offset = 0.1;
-  Prepared_mesh prepared = make_mirror_symmetric(prepare_mesh(test::soup_of(test::icosphere(1, 3)),
-                                                              Preparation_options{false}), plane);
+  Prepared_mesh prepared = lens(plane);
   Surface_mesh& mesh = prepared.mesh;
   // Four pieces: the halves of each cap on either side of the plane y = 0.
   Mirror_plane across;
@@ -346,24 +409,7 @@ TEST(MirrorHalves, TheKeptHalfsPiecesAreCarriedAcross) {
   std::vector<std::size_t> label(mesh.number_of_faces());
   for (Face_index f : mesh.faces())
     label[f] = 2 * static_cast<std::size_t>(side[f]) + (across.signed_distance(face_centroid(mesh, f)) > 0 ? 0 : 1);
-  auto seams = mesh.add_property_map<Edge_index, bool>("e:seam", false).first;
-  auto seam_vertices = mesh.add_property_map<Vertex_index, bool>("v:seam", false).first;
-  for (Edge_index e : mesh.edges())
-    if (label[mesh.face(mesh.halfedge(e, 0))] != label[mesh.face(mesh.halfedge(e, 1))]) set_seam(mesh, seams, seam_vertices, e, true);
-  std::vector<Flattened_patch> pieces;
-  for (std::size_t l : {0, 1, 2, 3}) {
-    std::vector<Face_index> faces;
-    for (Face_index f : mesh.faces())
-      if (label[f] == l) faces.push_back(f);
-    const Patch_view view(mesh, seams, seam_vertices, faces);
-    ASSERT_TRUE(view.is_disc());
-    const Patch_geometry g(view);
-    Developability_result r;
-    r.uv = flatten_lscm(view, g).uv;
-    measure_flattening(view, g, Developability_options{}, r);
-    ASSERT_EQ(r.flipped_faces, 0u);
-    pieces.push_back(make_flattened_patch(view, faces, std::move(r)));
-  }
+  std::vector<Flattened_patch> pieces = pieces_of(mesh, label, 4);
   EXPECT_LT(find_mirror_symmetry(mesh).residual, 1e-6);
   const std::size_t faces_before = mesh.number_of_faces();
   const Mirror_half_remap remap = mirror_kept_half(prepared, plane, pieces);
@@ -391,6 +437,120 @@ TEST(MirrorHalves, TheKeptHalfsPiecesAreCarriedAcross) {
     EXPECT_NEAR(area_a, area_b, 1e-12 * area_a);
     EXPECT_EQ(a.delta, b.delta);
   }
+}
+
+// The mirrored half cut into fewer pieces than the kept one gives the layout: its piece and
+// that piece's image on the kept side, where the input's vertices stay (as many as before,
+// each at its input point). Told to, the kept half's pieces are carried instead.
+TEST(MirrorHalves, TheHalfWithFewerPiecesGivesTheLayout) {
+  for (bool fewer : {true, false}) {
+    Mirror_plane plane;
+    Prepared_mesh prepared = lens(plane);
+    Surface_mesh& mesh = prepared.mesh;
+    const auto input_index = input_vertex_index_map(mesh);
+    std::size_t input_vertices = 0;
+    for (Vertex_index v : mesh.vertices()) input_vertices += input_index[v] != std::numeric_limits<std::size_t>::max();
+    // The kept half in two pieces (y > 0, y < 0), the mirrored one whole.
+    const auto side = mesh.property_map<Face_index, int>("f:mirror_side").first;
+    std::vector<std::size_t> label(mesh.number_of_faces());
+    for (Face_index f : mesh.faces()) label[f] = side[f] == 1 ? 2 : face_centroid(mesh, f).y() > 0 ? 0 : 1;
+    std::vector<Flattened_patch> pieces = pieces_of(mesh, label, 3);
+    const Point_3 kept_point = mesh.point(CGAL::target(mesh.halfedge(pieces[0].faces.front()), mesh));
+    const double kept_side = plane.signed_distance(kept_point) > 0 ? 1 : -1;
+    Mirror_half_options options;
+    options.layout_from_fewer_pieces = fewer;
+    const Mirror_half_remap remap = mirror_kept_half(prepared, plane, pieces, options);
+    EXPECT_EQ(remap.layout_side, fewer ? 1 : 0);
+    ASSERT_EQ(pieces.size(), fewer ? 2u : 4u);
+    const Surface_mesh& rebuilt = prepared.mesh;
+    EXPECT_TRUE(CGAL::is_closed(rebuilt));
+    const auto new_side = rebuilt.property_map<Face_index, int>("f:mirror_side").first;
+    for (std::size_t p = 0; p < pieces.size(); ++p)
+      for (Face_index f : pieces[p].faces) {
+        EXPECT_EQ(new_side[f], static_cast<int>(p % 2));
+        EXPECT_GT(kept_side * (p % 2 == 0 ? 1 : -1) * plane.signed_distance(face_centroid(rebuilt, f)), -1e-12);
+      }
+    const auto rebuilt_input = input_vertex_index_map(rebuilt);
+    const auto rebuilt_point = input_point_map(rebuilt);
+    std::size_t carried = 0;
+    for (Vertex_index v : rebuilt.vertices()) {
+      if (rebuilt_input[v] == std::numeric_limits<std::size_t>::max()) continue;
+      ++carried;
+      EXPECT_EQ(rebuilt_point[v], prepared.input_points[rebuilt_input[v]]);
+      EXPECT_LT(CGAL::squared_distance(rebuilt.point(v), prepared.input_points[rebuilt_input[v]]), 1e-24);
+      EXPECT_GT(kept_side * plane.signed_distance(rebuilt.point(v)), -1e-12);
+    }
+    EXPECT_EQ(carried, input_vertices);
+  }
+}
+
+// The two halves of a cone's side, split along its generators, cannot lie flat as one piece:
+// the apex needs a cut. Their union passes with a centre dart from the base to the apex, and
+// no shorter one; the two halves of the base, flat, join whole.
+TEST(MirrorHalves, MirrorPairsJoinWithACentreDartWhereTheyMustOnly) {
+  constexpr int rings = 8;
+  Mirror_plane plane;
+  plane.normal = Vector_3(1, 0, 0);
+  Prepared_mesh prepared = make_mirror_symmetric(prepare_mesh(test::soup_of(cone(rings, 32)), Preparation_options{false}), plane);
+  Surface_mesh& mesh = prepared.mesh;
+  const auto side = mesh.property_map<Face_index, int>("f:mirror_side").first;
+  std::vector<std::size_t> label(mesh.number_of_faces());
+  for (Face_index f : mesh.faces())
+    label[f] = 2 * static_cast<std::size_t>(side[f]) + (face_centroid(mesh, f).z() > 1e-9 ? 0 : 1);
+  std::vector<Flattened_patch> pieces = pieces_of(mesh, label, 4);
+  Mirror_half_options same_half;
+  same_half.layout_from_fewer_pieces = false;
+  mirror_kept_half(prepared, plane, pieces, same_half);
+  ASSERT_EQ(pieces.size(), 4u);
+  Developable_patch_options test;
+  test.local.test.threshold = 0.05;
+  const Mirror_pair_merge_result merged = merge_mirror_pairs(prepared, pieces, test);
+  EXPECT_EQ(merged.merged, 2u);
+  EXPECT_EQ(merged.darted, 1u);
+  ASSERT_EQ(pieces.size(), 2u);
+  // The seams left on the plane: one generator, base to apex.
+  const Surface_mesh& joined = prepared.mesh;
+  const auto seams = joined.property_map<Edge_index, bool>("e:seam").first;
+  const auto hard = joined.property_map<Edge_index, bool>("e:hard_seam").first;
+  std::size_t on_plane = 0;
+  for (Edge_index e : joined.edges()) {
+    const Halfedge_index h = joined.halfedge(e);
+    const bool in_plane = std::abs(plane.signed_distance(joined.point(joined.source(h)))) < 1e-12 &&
+                          std::abs(plane.signed_distance(joined.point(joined.target(h)))) < 1e-12;
+    if (!in_plane || !seams[e]) continue;
+    const bool side_edge = joined.point(joined.source(h)).z() > 1e-9 || joined.point(joined.target(h)).z() > 1e-9;
+    if (!side_edge) continue;  // the base's rim: the seam between the side and the base
+    ++on_plane;
+    EXPECT_TRUE(hard[e]);
+  }
+  EXPECT_EQ(on_plane, static_cast<std::size_t>(rings));
+  for (const Flattened_patch& p : pieces) {
+    EXPECT_LE(p.delta, 0.05);
+    EXPECT_EQ(p.flipped_faces, 0u);
+  }
+}
+
+// Edges put in order along the path they make, from one end; a loop, a branch or two paths
+// apart make none.
+TEST(MirrorHalves, EdgesAsOpenPath) {
+  const Surface_mesh mesh = cone(4, 8);
+  // Vertices: apex 0, centre 1, then the rings of 8 from 2 (side 1 … 4, base 3 … 1).
+  auto vertex = [](int ring, int i) { return Vertex_index(static_cast<Surface_mesh::size_type>(2 + 8 * (ring - 1) + i)); };
+  auto edge = [&](Vertex_index a, Vertex_index b) { return mesh.edge(mesh.halfedge(a, b)); };
+  const std::vector<Edge_index> generator{edge(Vertex_index(0), vertex(1, 0)), edge(vertex(1, 0), vertex(2, 0)),
+                                          edge(vertex(2, 0), vertex(3, 0)), edge(vertex(3, 0), vertex(4, 0))};
+  const std::vector<Edge_index> path =
+      internal::edges_as_open_path(mesh, {generator[2], generator[0], generator[3], generator[1]});
+  ASSERT_EQ(path.size(), 4u);
+  EXPECT_TRUE(path == generator || path == std::vector<Edge_index>(generator.rbegin(), generator.rend()));
+  std::vector<Edge_index> ring;
+  for (int i = 0; i < 8; ++i) ring.push_back(edge(vertex(1, i), vertex(1, (i + 1) % 8)));
+  EXPECT_TRUE(internal::edges_as_open_path(mesh, ring).empty());
+  std::vector<Edge_index> branch = generator;
+  branch.push_back(edge(vertex(2, 0), vertex(2, 1)));
+  EXPECT_TRUE(internal::edges_as_open_path(mesh, branch).empty());
+  EXPECT_TRUE(internal::edges_as_open_path(mesh, {generator[0], generator[2]}).empty());
+  EXPECT_TRUE(internal::edges_as_open_path(mesh, {}).empty());
 }
 
 // A part of the toy on one side only (a small ball beside a big one) would be lost or

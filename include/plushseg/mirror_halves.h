@@ -23,8 +23,10 @@
 #include <plushseg/simplification.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <type_traits>
 #include <string>
 #include <vector>
@@ -38,6 +40,11 @@ struct Mirror_half_options {
   /// Keep the half with more surface (the one with the raised paw or the longer ear, whichever
   /// way the plane's normal points); false: the half on the normal's side.
   bool keep_larger_half = true;
+  /// mirror_kept_half(): the layout of the half cut into fewer pieces (the kept half's on a
+  /// tie) is the one carried to both sides. The method cuts both halves of the symmetric mesh, and
+  /// they seldom end alike: on the nine toys at 30 cm, the two choices differ by up to 14
+  /// pieces (cow 51 against 65). False: always the kept half's.
+  bool layout_from_fewer_pieces = true;
 };
 
 struct Mirror_half_report {
@@ -53,6 +60,8 @@ struct Mirror_half_report {
 /// one of the kept half and its mirror image (a vertex on the plane is its own image; a
 /// dropped element has neither: Surface_mesh's null index).
 struct Mirror_half_remap {
+  /// The half whose pieces became the layout: 0 the kept half, 1 its mirror image.
+  int layout_side = 0;
   std::vector<Vertex_index> vertex, mirror_vertex;
   std::vector<Edge_index> edge, mirror_edge;
   std::vector<Face_index> face, mirror_face;
@@ -62,12 +71,40 @@ namespace internal {
 
 inline const char* mirror_side_name() { return "f:mirror_side"; }
 inline const char* mirror_input_face_name() { return "f:mirror_input_index"; }
+inline const char* mirror_input_vertex_name() { return "v:mirror_input_index"; }
 
 inline Face_index add_triangle(Surface_mesh& mesh, Vertex_index a, Vertex_index b, Vertex_index c) {
   const Face_index f = mesh.add_face(a, b, c);
   if (f == Surface_mesh::null_face())
     throw Topology_error("mirror halves: the two halves do not glue into a manifold mesh");
   return f;
+}
+
+// The edges as one open path, in order from one end to the other; empty when they form none
+// (a loop, a branch, parts apart).
+inline std::vector<Edge_index> edges_as_open_path(const Surface_mesh& mesh, const std::vector<Edge_index>& edges) {
+  std::map<Vertex_index, std::vector<Edge_index>> at;
+  for (Edge_index e : edges)
+    for (int i : {0, 1}) at[mesh.vertex(e, i)].push_back(e);
+  std::vector<Vertex_index> ends;
+  for (const auto& [v, incident] : at) {
+    if (incident.size() > 2) return {};
+    if (incident.size() == 1) ends.push_back(v);
+  }
+  if (ends.size() != 2) return {};
+  std::vector<Edge_index> path;
+  Vertex_index v = ends.front();
+  Edge_index previous;
+  for (;;) {
+    const std::vector<Edge_index>& incident = at[v];
+    const auto next = std::find_if(incident.begin(), incident.end(), [&](Edge_index e) { return e != previous; });
+    if (next == incident.end()) break;
+    path.push_back(*next);
+    previous = *next;
+    v = mesh.vertex(*next, 0) == v ? mesh.vertex(*next, 1) : mesh.vertex(*next, 0);
+  }
+  if (path.size() != edges.size()) return {};
+  return path;
 }
 
 // Edge-connected components of the faces.
@@ -239,8 +276,9 @@ Mirror_glue glue_mirror_image(const Surface_mesh& mesh, const std::vector<Face_i
 /// comment), the larger half kept (Mirror_half_options::keep_larger_half). The result keeps
 /// `prepared`'s frame, input points and counts; its vertices of the kept half keep their "v:input_index" and "v:input_point", the mirrored ones have none
 /// and their input point mirrored; every face keeps "f:input_index" (a mirrored face: the input
-/// face nearest its centre) and gets "f:mirror_side" (int: 0 kept, 1 mirrored) and
-/// "f:input_label" (the input's label times two plus the side: the plane is a label boundary,
+/// face nearest its centre) and gets "f:mirror_side" (int: 0 kept, 1 mirrored),
+/// "f:mirror_input_index" and "v:mirror_input_index" (the input face and vertex at its mirror
+/// image, where there is one), and "f:input_label" (the input's label times two plus the side: the plane is a label boundary,
 /// which Structural_seam_options::label_seams makes a hard seam).
 /// \throw Topology_error when the halves do not glue into a manifold mesh (a face lying in the
 ///        plane, a half that touches the plane at a single vertex) or would not have as many
@@ -414,10 +452,20 @@ inline Prepared_mesh make_mirror_symmetric(const Prepared_mesh& prepared, const 
     const std::size_t k = static_cast<std::size_t>(f) % kept.size();
     const bool is_image = glue.is_image(f);
     const Face_index s = glue.source_face[f];
-    mirror_input_face[f] = original_input_face[under[k]];
-    input_face[f] = is_image ? mirror_input_face[f] : old_input_face[s];
+    mirror_input_face[f] = is_image ? old_input_face[s] : original_input_face[under[k]];
+    input_face[f] = is_image ? original_input_face[under[k]] : old_input_face[s];
     label[f] = 2 * (has_label ? std::max(old_label[s], 0) : 0) + (is_image ? 1 : 0);
     mirror_side[f] = is_image ? 1 : 0;
+  }
+  // Per vertex, the input vertex at its mirror image: a mirrored vertex's source, a vertex on
+  // the plane itself.
+  const auto glued_input_index = input_vertex_index_map(sym);
+  auto mirror_input_vertex = sym.add_property_map<Vertex_index, std::size_t>(internal::mirror_input_vertex_name()).first;
+  for (Vertex_index v : sym.vertices()) {
+    const Vertex_index image = glue.mirror_vertex[glue.source_vertex[v]];
+    mirror_input_vertex[v] = glue.is_image(v) ? glued_input_index[glue.vertex[glue.source_vertex[v]]]
+                             : image == v   ? glued_input_index[v]
+                                            : std::numeric_limits<std::size_t>::max();
   }
   out.mesh = std::move(sym);
   if (report) *report = counts;
@@ -425,31 +473,49 @@ inline Prepared_mesh make_mirror_symmetric(const Prepared_mesh& prepared, const 
 }
 
 /// Ends a run on make_mirror_symmetric()'s mesh (refined since, with its "f:mirror_side"
-/// carried to the new faces): the mesh is rebuilt from the kept half and its mirror image, and
-/// `pieces` become the kept half's pieces, each followed by its mirror image. The maps of the
-/// kept half carry over; "v:input_index" of the images is none, their "v:input_point" mirrored,
-/// their "f:input_index" the input face under them.
+/// carried to the new faces): the mesh is rebuilt from one half and its mirror image, and
+/// `pieces` become that half's pieces, each followed by its mirror image. The half is the kept
+/// one, or with Mirror_half_options::layout_from_fewer_pieces the one with fewer pieces; the
+/// rebuilt mesh lies where make_mirror_symmetric()'s did either way, with the input's vertices
+/// and faces where the kept half has them (their maps carried over; "v:input_index" of the
+/// others none, their "v:input_point" mirrored, their "f:input_index" the input face under
+/// them), and "f:mirror_side" 0 on the kept half's side. Each even piece lies on that side.
 /// \throw Topology_error when a piece has faces on both sides or the halves do not glue.
-/// \throw Invalid_argument when the mesh has no "f:mirror_side".
+/// \throw Invalid_argument when the mesh lacks make_mirror_symmetric()'s maps.
 inline Mirror_half_remap mirror_kept_half(Prepared_mesh& prepared, const Mirror_plane& plane,
-                                          std::vector<Flattened_patch>& pieces) {
+                                          std::vector<Flattened_patch>& pieces,
+                                          const Mirror_half_options& options = {}) {
   const Surface_mesh& mesh = prepared.mesh;
   const auto side = internal::required_property_map<Face_index, int>(mesh, internal::mirror_side_name());
   const auto mirror_input_face =
       internal::required_property_map<Face_index, std::size_t>(mesh, internal::mirror_input_face_name());
-  std::vector<char> on_other(mesh.number_of_vertices(), 0);  // a kept vertex also here lies on the plane
+  const auto mirror_input_vertex =
+      internal::required_property_map<Vertex_index, std::size_t>(mesh, internal::mirror_input_vertex_name());
+  std::vector<int> piece_side(pieces.size(), -1);
+  std::array<std::size_t, 2> count{0, 0};
+  for (std::size_t k = 0; k < pieces.size(); ++k) {
+    for (Face_index f : pieces[k].faces) {
+      if (piece_side[k] >= 0 && side[f] != piece_side[k])
+        throw Topology_error("mirror_kept_half: a piece has faces on both sides of the plane");
+      piece_side[k] = side[f];
+    }
+    if (piece_side[k] == 0 || piece_side[k] == 1) ++count[piece_side[k]];
+  }
+  Mirror_half_remap remap;
+  const int from = remap.layout_side =
+      options.layout_from_fewer_pieces && count[1] < count[0] ? 1 : 0;
+  std::vector<char> on_other(mesh.number_of_vertices(), 0);  // a vertex of both halves lies on the plane
   for (Face_index f : mesh.faces())
-    if (side[f] != 0)
+    if (side[f] != from)
       for (Vertex_index v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) on_other[v] = 1;
   std::vector<Face_index> kept;
   for (Face_index f : mesh.faces())
-    if (side[f] == 0) kept.push_back(f);
+    if (side[f] == from) kept.push_back(f);
   internal::Mirror_glue glue = internal::glue_mirror_image(
       mesh, kept, [&on_other](Vertex_index v) { return on_other[v] != 0; }, plane, prepared.normalization);
   Surface_mesh& sym = glue.mesh;
   const std::vector<Vertex_index>& source_vertex = glue.source_vertex;
   const std::vector<Face_index>& source_face = glue.source_face;
-  Mirror_half_remap remap;
   remap.vertex = glue.vertex;
   remap.mirror_vertex = glue.mirror_vertex;
   // Edges: each new edge from the kept edge it is (the image of).
@@ -471,29 +537,44 @@ inline Mirror_half_remap mirror_kept_half(Prepared_mesh& prepared, const Mirror_
       if (on_other[mesh.source(h)] && on_other[mesh.target(h)]) remap.mirror_edge[e] = remap.edge[e];
     }
   internal::copy_property_maps<Vertex_index>(mesh, sym, [&](Vertex_index v) { return source_vertex[v]; },
-                                             {"v:input_index", "v:input_point"});
+                                             {"v:input_index", "v:input_point", internal::mirror_input_vertex_name()});
   internal::copy_property_maps<Edge_index>(mesh, sym, source_edge, {});
   internal::copy_property_maps<Face_index>(mesh, sym, [&](Face_index f) { return source_face[f]; },
-                                           {"f:input_index", internal::mirror_side_name()});
+                                           {"f:input_index", internal::mirror_side_name(),
+                                            internal::mirror_input_face_name()});
+  // The input's vertices and faces are where the kept half lies: on the copies when the kept
+  // half is the layout's, on the images when its mirror image is.
   const auto old_input_face = input_face_index_map(mesh);
+  const auto old_input_index = input_vertex_index_map(mesh);
+  auto input_index = sym.add_property_map<Vertex_index, std::size_t>("v:input_index").first;
+  auto input_point = sym.add_property_map<Vertex_index, Point_3>("v:input_point").first;
+  auto new_mirror_vertex = sym.add_property_map<Vertex_index, std::size_t>(internal::mirror_input_vertex_name()).first;
+  for (Vertex_index v : sym.vertices()) {
+    const Vertex_index s = source_vertex[v];
+    input_index[v] = glue.is_image(v) ? mirror_input_vertex[s] : old_input_index[s];
+    new_mirror_vertex[v] = glue.is_image(v) ? old_input_index[s] : mirror_input_vertex[s];
+    if (glue.is_image(v) && input_index[v] < prepared.input_points.size())
+      input_point[v] = prepared.input_points[input_index[v]];
+  }
   auto input_face = sym.add_property_map<Face_index, std::size_t>("f:input_index").first;
+  auto new_mirror_face = sym.add_property_map<Face_index, std::size_t>(internal::mirror_input_face_name()).first;
   auto new_side = sym.add_property_map<Face_index, int>(internal::mirror_side_name()).first;
   for (Face_index f : sym.faces()) {
-    input_face[f] = glue.is_image(f) ? mirror_input_face[source_face[f]] : old_input_face[source_face[f]];
-    new_side[f] = glue.is_image(f) ? 1 : 0;
+    const Face_index s = source_face[f];
+    input_face[f] = glue.is_image(f) ? mirror_input_face[s] : old_input_face[s];
+    new_mirror_face[f] = glue.is_image(f) ? old_input_face[s] : mirror_input_face[s];
+    new_side[f] = glue.is_image(f) == (from == 0) ? 1 : 0;
   }
-  // The pieces of the kept half, each followed by its image.
+  // The pieces of the layout's half, each followed by its image: the one on the kept side
+  // first.
   std::vector<Flattened_patch> carried;
-  for (const Flattened_patch& piece : pieces) {
-    int piece_side = -1;
-    for (Face_index f : piece.faces) {
-      if (piece_side >= 0 && side[f] != piece_side)
-        throw Topology_error("mirror_kept_half: a piece has faces on both sides of the plane");
-      piece_side = side[f];
-    }
-    if (piece_side != 0) continue;
-    carried.push_back(internal::carry_piece(mesh, piece, sym, glue.face, remap.vertex, false));
-    carried.push_back(internal::carry_piece(mesh, piece, sym, glue.mirror_face, remap.mirror_vertex, true));
+  for (std::size_t k = 0; k < pieces.size(); ++k) {
+    if (piece_side[k] != from) continue;
+    Flattened_patch copy = internal::carry_piece(mesh, pieces[k], sym, glue.face, remap.vertex, false);
+    Flattened_patch image = internal::carry_piece(mesh, pieces[k], sym, glue.mirror_face, remap.mirror_vertex, true);
+    if (from == 1) std::swap(copy, image);
+    carried.push_back(std::move(copy));
+    carried.push_back(std::move(image));
   }
   remap.face = glue.face;
   remap.mirror_face = glue.mirror_face;

@@ -285,16 +285,22 @@ PLUSHSEG_DECL Final_flattening_result finalize_flattening(Prepared_mesh& prepare
                                                    const Developable_patch_options& patch_options,
                                                    Final_flattening_options options = {});
 
+struct Mirror_pair_merge_result {
+  std::size_t merged = 0;  ///< pairs joined into one piece
+  std::size_t darted = 0;  ///< of those, the ones joined with a centre dart
+};
+
 /// After mirror_kept_half(): each piece and its mirror image that meet along the mirror plane
 /// become one piece, its own mirror image (a head gusset, a belly), where their union is a
 /// disc whose fresh layout (LSCM, then ARAP with every seam side pulled to its 3D length, as
 /// the final flattening equalises) passes the test and has every side within half the allowed
-/// mismatch. The plane stays a seam only where a merge fails. Pieces keep their order, a
-/// union in its first piece's place. Updates "e:seam", "v:seam", "e:hard_seam" and "f:patch".
-/// Returns the pairs merged.
-PLUSHSEG_DECL std::size_t merge_mirror_pairs(Prepared_mesh& prepared, std::vector<Flattened_patch>& pieces,
-                                             const Developable_patch_options& patch_options,
-                                             Final_flattening_options options = {});
+/// mismatch. A union that fails whole is tried with the plane seam kept from one end of their
+/// common run, a quarter, half or three quarters of it: a centre dart, as symmetric as the
+/// piece. The plane stays a seam only where a merge fails. Pieces keep their order, a union
+/// in its first piece's place. Updates "e:seam", "v:seam", "e:hard_seam" and "f:patch".
+PLUSHSEG_DECL Mirror_pair_merge_result merge_mirror_pairs(Prepared_mesh& prepared, std::vector<Flattened_patch>& pieces,
+                                                          const Developable_patch_options& patch_options,
+                                                          Final_flattening_options options = {});
 
 }  // namespace plushseg
 

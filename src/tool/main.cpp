@@ -412,7 +412,8 @@ int run(Command_line& cl) {
   // a hard seam (as the input's label boundaries are); the kept half's pieces are mirrored
   // at the end (mirror_halves.h). --size is the size of that toy, the one sewn.
   std::optional<plushseg::Mirror_half_report> halves;
-  std::size_t merged_mirror_pairs = 0;
+  int layout_side = 0;  // the half whose pieces are the layout (mirror_kept_half())
+  plushseg::Mirror_pair_merge_result merged_mirror_pairs;
   std::string symmetry_note;
   if (symmetry && !symmetry->symmetric) {
     symmetry_note = "the surface is not symmetric enough: residual over max_residual";
@@ -596,6 +597,7 @@ int run(Command_line& cl) {
     if (halves) {
       const auto mirror_start = clock::now();
       const plushseg::Mirror_half_remap remap = plushseg::mirror_kept_half(prepared, symmetry->plane, pieces);
+      layout_side = remap.layout_side;
       if (cl.merge_mirror_pairs) merged_mirror_pairs = plushseg::merge_mirror_pairs(prepared, pieces, merging, final_options);
       std::vector<bool> carried(mesh.number_of_edges(), false);
       for (std::size_t e = 0; e < initial_seams.size() && e < remap.edge.size(); ++e)
@@ -711,7 +713,7 @@ int run(Command_line& cl) {
     }
     report["symmetry"] = plushseg::tool::symmetry_json(cl.symmetry, *symmetry, layout ? &*layout : nullptr,
                                                        merged_mirror_pairs,
-                                                       halves ? &*halves : nullptr, symmetry_note,
+                                                       halves ? &*halves : nullptr, layout_side, symmetry_note,
                                                        prepared.normalization);
   } else {
     report["symmetry"] = {{"mode", "off"}};

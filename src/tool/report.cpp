@@ -299,7 +299,7 @@ Json final_flattening_json(const Final_flattening_result& r, const Pattern_check
 }
 
 Json symmetry_json(const std::string& mode, const Mirror_symmetry& symmetry, const Layout_symmetry* layout,
-                   std::size_t merged_pairs, const Mirror_half_report* halves, const std::string& note, const Normalization& normalization) {
+                   const Mirror_pair_merge_result& merged_pairs, const Mirror_half_report* halves, int layout_side, const std::string& note, const Normalization& normalization) {
   auto vector = [](const Vector_3& v) { return Json::array({v.x(), v.y(), v.z()}); };
   // Working = scale · R (input − centre) with R's rows the axes: a working direction n is
   // Rᵀ n in the input.
@@ -336,7 +336,9 @@ Json symmetry_json(const std::string& mode, const Mirror_symmetry& symmetry, con
                    {"snapped_vertices", halves->snapped_vertices},
                    {"split_edges", halves->split_edges},
                    {"kept_faces", halves->kept_faces},
-                   {"merged_mirror_pairs", merged_pairs}};
+                   {"layout_from", layout_side == 0 ? "kept half" : "mirrored half"},
+                   {"merged_mirror_pairs", merged_pairs.merged},
+                   {"merged_with_centre_dart", merged_pairs.darted}};
   if (!note.empty()) j["note"] = note;
   if (layout)
     j["layout"] = {{"mirrored_area_fraction", layout->mirrored_area_fraction},

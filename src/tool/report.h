@@ -56,10 +56,11 @@ Json final_flattening_json(const Final_flattening_result& result, const Pattern_
                            const std::vector<Flattened_patch>& pieces);
 /// The mirror plane (input coordinates: its unit normal and the point of it nearest the
 /// working frame's centre), its residual and the decision, each start ICP refined, whether
-/// the layout was made symmetric (`halves`: the cut that made the mesh so) or why not
+/// the layout was made symmetric (`halves`: the cut that made the mesh so; `layout_side`: the
+/// half whose pieces became the layout, Mirror_half_remap::layout_side) or why not
 /// (`note`), and, with the pieces, how much of the layout mirrors onto itself.
 Json symmetry_json(const std::string& mode, const Mirror_symmetry& symmetry, const Layout_symmetry* layout,
-                   std::size_t merged_pairs, const Mirror_half_report* halves, const std::string& note, const Normalization& normalization);
+                   const Mirror_pair_merge_result& merged_pairs, const Mirror_half_report* halves, int layout_side, const std::string& note, const Normalization& normalization);
 /// The sewing sheet: units, scale, allowance, size, pages, pieces with their cut counts.
 Json sheet_json(const io::Pattern_sheet& sheet, const io::Sheet_options& options, const io::Page_format& page,
                 std::size_t pages);

@@ -7,6 +7,7 @@
 #include <plushseg/pipeline.h>
 
 #include <map>
+#include <optional>
 #include <set>
 
 namespace plushseg {
@@ -508,9 +509,10 @@ PLUSHSEG_DECL Final_flattening_result finalize_flattening(Prepared_mesh& prepare
   return result;
 }
 
-PLUSHSEG_DECL std::size_t merge_mirror_pairs(Prepared_mesh& prepared, std::vector<Flattened_patch>& pieces,
-                                             const Developable_patch_options& patch_options,
-                                             Final_flattening_options options) {
+PLUSHSEG_DECL Mirror_pair_merge_result merge_mirror_pairs(Prepared_mesh& prepared,
+                                                          std::vector<Flattened_patch>& pieces,
+                                                          const Developable_patch_options& patch_options,
+                                                          Final_flattening_options options) {
   Surface_mesh& mesh = prepared.mesh;
   const internal::Seam_maps m(mesh);
   options.test = internal::stage_test(patch_options);
@@ -518,58 +520,125 @@ PLUSHSEG_DECL std::size_t merge_mirror_pairs(Prepared_mesh& prepared, std::vecto
   std::vector<std::size_t> piece_of(mesh.number_of_faces(), pieces.size());
   for (std::size_t k = 0; k < pieces.size(); ++k)
     for (Face_index f : pieces[k].faces) piece_of[f] = k;
-  // Each piece of the kept half and the piece across the plane from it, if that is its image:
-  // the one that holds the image of its faces (mirror_kept_half() puts it right after).
+  // mirror_kept_half() puts every piece of the kept half right before its image.
+  if (pieces.size() % 2 != 0)
+    throw Invalid_argument("merge_mirror_pairs: the pieces are not as mirror_kept_half() leaves them");
   std::vector<char> gone(pieces.size(), 0);
-  std::size_t merged = 0;
-  for (std::size_t a = 0; a + 1 < pieces.size(); ++a) {
-    const std::size_t b = a + 1;
-    if (gone[a] || gone[b] || side[pieces[a].faces.front()] != 0 || side[pieces[b].faces.front()] != 1 ||
-        pieces[a].faces.size() != pieces[b].faces.size())
-      continue;
+  const auto shared_edges = [&](std::size_t p, std::size_t q) {
     std::vector<Edge_index> shared;
-    for (Face_index f : pieces[a].faces)
+    for (Face_index f : pieces[p].faces)
       for (Halfedge_index h : CGAL::halfedges_around_face(mesh.halfedge(f), mesh)) {
         const Halfedge_index o = mesh.opposite(h);
-        if (!mesh.is_border(o) && piece_of[mesh.face(o)] == b) shared.push_back(mesh.edge(h));
+        if (!mesh.is_border(o) && piece_of[mesh.face(o)] == q) shared.push_back(mesh.edge(h));
       }
-    if (shared.empty()) continue;
-    for (Edge_index e : shared) {
+    return shared;
+  };
+  // The union of `faces` laid out with the seams `between` open but for `closed` (a dart);
+  // the seams as they were after.
+  std::vector<char> was_hard(mesh.number_of_edges(), 0);
+  const auto open_seams = [&](const std::vector<Edge_index>& between, const std::vector<Edge_index>& closed) {
+    for (Edge_index e : between) {
+      was_hard[e] = m.hard[e];
       m.hard[e] = false;
       set_seam(mesh, m.seams, m.seam_vertices, e, false);
     }
-    std::vector<Face_index> faces = pieces[a].faces;
-    faces.insert(faces.end(), pieces[b].faces.begin(), pieces[b].faces.end());
+    for (Edge_index e : closed) {
+      m.hard[e] = was_hard[e];
+      set_seam(mesh, m.seams, m.seam_vertices, e, true);
+    }
+  };
+  const auto union_layout = [&](const std::vector<Face_index>& faces, const std::vector<Edge_index>& between,
+                                const std::vector<Edge_index>& closed) {
+    open_seams(between, closed);
+    Developability_result r;
     const Patch_view view(mesh, m.seams, m.seam_vertices, faces);
-    bool taken = false;
     if (view.is_disc()) {
       const Patch_geometry g(view);
       const Flattening start = flatten_lscm(view, g);
       bool flattened = false;
       if (start.ok) {
-        Developability_result r = internal::equalised_layout(view, start.uv, options, flattened);
-        if (r.passes && worst_run_error(boundary_run_targets(view), r.uv) <= options.max_mismatch / 2) {
-          r.tester = pieces[a].tester;
-          pieces[a] = make_flattened_patch(view, std::move(faces), std::move(r), pieces[a].area + pieces[b].area);
-          gone[b] = 1;
-          for (Face_index f : pieces[a].faces) piece_of[f] = a;
-          taken = true;
-          ++merged;
-        }
+        r = internal::equalised_layout(view, start.uv, options, flattened);
+        r.passes = r.passes && worst_run_error(boundary_run_targets(view), r.uv) <= options.max_mismatch / 2;
       }
     }
-    if (!taken)
-      for (Edge_index e : shared) {
-        m.hard[e] = true;
-        set_seam(mesh, m.seams, m.seam_vertices, e, true);
+    for (Edge_index e : between) {
+      m.hard[e] = was_hard[e];
+      set_seam(mesh, m.seams, m.seam_vertices, e, true);
+    }
+    return r;
+  };
+  // The union of a and b in a's place, b gone.
+  const auto join = [&](std::size_t a, std::size_t b, std::vector<Face_index> faces,
+                        const std::vector<Edge_index>& between, const std::vector<Edge_index>& closed,
+                        Developability_result layout) {
+    open_seams(between, closed);
+    layout.tester = pieces[a].tester;
+    const Patch_view view(mesh, m.seams, m.seam_vertices, faces);
+    pieces[a] = make_flattened_patch(view, std::move(faces), std::move(layout), pieces[a].area + pieces[b].area);
+    gone[b] = 1;
+    for (Face_index f : pieces[a].faces) piece_of[f] = a;
+  };
+  Mirror_pair_merge_result result;
+  for (std::size_t a = 0; a + 1 < pieces.size(); a += 2) {
+    const std::size_t b = a + 1;
+    if (side[pieces[a].faces.front()] != 0 || side[pieces[b].faces.front()] != 1 ||
+        pieces[a].faces.size() != pieces[b].faces.size())
+      throw Invalid_argument("merge_mirror_pairs: the pieces are not as mirror_kept_half() leaves them");
+    const std::vector<Edge_index> shared = shared_edges(a, b);
+    if (shared.empty()) continue;
+    std::vector<Face_index> faces = pieces[a].faces;
+    faces.insert(faces.end(), pieces[b].faces.begin(), pieces[b].faces.end());
+    std::optional<std::vector<Edge_index>> dart;  // the plane edges that stay seams
+    Developability_result layout = union_layout(faces, shared, {});
+    if (layout.passes) dart.emplace();
+    // Failing whole, the union may pass with the plane seam kept from one end of the run: a
+    // centre dart, symmetric like the piece, where the pair's curvature gathers (a nose, a
+    // chin). The shortest that passes from either end, up to three quarters of the run: the
+    // first quarter that passes, then bisection below it. (Not bisection over the whole run:
+    // a dart longer than the curvature needs does not open, its sides touch in the layout.)
+    const std::vector<Edge_index> run = dart ? std::vector<Edge_index>() : internal::edges_as_open_path(mesh, shared);
+    for (bool from_start : {true, false}) {
+      if (run.size() < 4) break;
+      const auto part = [&](std::size_t length) {
+        const auto n = static_cast<std::ptrdiff_t>(length);
+        return from_start ? std::vector<Edge_index>(run.begin(), run.begin() + n)
+                          : std::vector<Edge_index>(run.end() - n, run.end());
+      };
+      const std::size_t longest = dart ? dart->size() - 1 : run.size();
+      std::size_t fails = 0, passes = 0;
+      Developability_result shortest;
+      for (std::size_t quarter = 1; quarter < 4 && passes == 0; ++quarter) {
+        const std::size_t length = run.size() * quarter / 4;
+        if (length > longest) break;
+        if (length <= fails) continue;
+        shortest = union_layout(faces, shared, part(length));
+        (shortest.passes ? passes : fails) = length;
       }
+      if (passes == 0) continue;
+      while (passes - fails > 1) {
+        const std::size_t middle = (fails + passes) / 2;
+        Developability_result r = union_layout(faces, shared, part(middle));
+        if (!r.passes) {
+          fails = middle;
+          continue;
+        }
+        passes = middle;
+        shortest = std::move(r);
+      }
+      dart = part(passes);
+      layout = std::move(shortest);
+    }
+    if (!dart) continue;
+    join(a, b, std::move(faces), shared, *dart, std::move(layout));
+    ++result.merged;
+    result.darted += !dart->empty();
   }
   std::vector<Flattened_patch> kept;
   for (std::size_t k = 0; k < pieces.size(); ++k)
     if (!gone[k]) kept.push_back(std::move(pieces[k]));
   pieces = std::move(kept);
   internal::label_faces_by_piece(mesh, pieces);
-  return merged;
+  return result;
 }
 
 }  // namespace plushseg
