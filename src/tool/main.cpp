@@ -274,7 +274,8 @@ void add_options(CLI::App& app, Command_line& cl) {
       ->capture_default_str();
   app.add_option("--merge-mirror-pairs", cl.merge_mirror_pairs,
                  "With a symmetric layout, merge each piece with its mirror image across the centre seam "
-                 "where the union passes the test: one piece cut once instead of two")
+                 "where the union passes the test, whole or with a centre dart along the plane: one piece "
+                 "cut once instead of two")
       ->capture_default_str();
   app.add_option("--up", cl.up,
                  "The toy's up axis in the file: grain lines follow it, pictures stand on it")
