@@ -295,8 +295,8 @@ struct Mirror_pair_merge_result {
 /// disc whose fresh layout (LSCM, then ARAP with every seam side pulled to its 3D length, as
 /// the final flattening equalises) passes the test and has every side within half the allowed
 /// mismatch. A union that fails whole is tried with the plane seam kept from one end of their
-/// common run, a quarter, half or three quarters of it: a centre dart, as symmetric as the
-/// piece. The plane stays a seam only where a merge fails. Pieces keep their order, a union
+/// common run (one path of two edges or more): a centre dart, as symmetric as the piece, the
+/// shortest that passes up to three quarters of the run. The plane stays a seam only where a merge fails. Pieces keep their order, a union
 /// in its first piece's place. Updates "e:seam", "v:seam", "e:hard_seam" and "f:patch".
 PLUSHSEG_DECL Mirror_pair_merge_result merge_mirror_pairs(Prepared_mesh& prepared, std::vector<Flattened_patch>& pieces,
                                                           const Developable_patch_options& patch_options,

@@ -598,7 +598,7 @@ PLUSHSEG_DECL Mirror_pair_merge_result merge_mirror_pairs(Prepared_mesh& prepare
     // a dart longer than the curvature needs does not open, its sides touch in the layout.)
     const std::vector<Edge_index> run = dart ? std::vector<Edge_index>() : internal::edges_as_open_path(mesh, shared);
     for (bool from_start : {true, false}) {
-      if (run.size() < 4) break;
+      if (run.size() < 2) break;
       const auto part = [&](std::size_t length) {
         const auto n = static_cast<std::ptrdiff_t>(length);
         return from_start ? std::vector<Edge_index>(run.begin(), run.begin() + n)
