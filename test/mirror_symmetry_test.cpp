@@ -31,6 +31,24 @@ Point_3 face_centroid(const Surface_mesh& mesh, Face_index f) {
                         mesh.point(mesh.target(mesh.next(h))));
 }
 
+// The vertices that are the input's ("v:input_index"), each checked: its "v:input_point" is
+// that input point, it lies on `side` (±1) of `plane` (to `tolerance`) and, `at_input_point`,
+// where the input point is.
+std::size_t count_input_vertices(const Surface_mesh& mesh, const std::vector<Point_3>& input_points,
+                                 const Mirror_plane& plane, double side, double tolerance, bool at_input_point) {
+  const auto input_index = input_vertex_index_map(mesh);
+  const auto input_point = input_point_map(mesh);
+  std::size_t count = 0;
+  for (Vertex_index v : mesh.vertices()) {
+    if (input_index[v] == std::numeric_limits<std::size_t>::max()) continue;
+    ++count;
+    EXPECT_EQ(input_point[v], input_points[input_index[v]]);
+    if (at_input_point) EXPECT_LT(CGAL::squared_distance(mesh.point(v), input_points[input_index[v]]), 1e-24);
+    EXPECT_GE(side * plane.signed_distance(mesh.point(v)), -tolerance);
+  }
+  return count;
+}
+
 // Every face labelled by the side of `plane` its centroid lies on (0: positive).
 std::vector<std::size_t> sides_of(const Surface_mesh& mesh, const Mirror_plane& plane) {
   std::vector<std::size_t> label(mesh.number_of_faces());
@@ -306,15 +324,8 @@ TEST(MirrorHalves, TheHalvesCloseUpIntoAnExactlySymmetricSurface) {
   EXPECT_NEAR(area / original_area, 1.0, 0.02);
   EXPECT_LT(find_mirror_symmetry(mesh).residual, 1e-6);
   // The input's vertices of the kept half keep their numbers; moved and mirrored ones have none.
-  const auto input_index = input_vertex_index_map(mesh);
-  const auto input_point = input_point_map(mesh);
-  std::size_t from_input = 0;
-  for (Vertex_index v : mesh.vertices()) {
-    if (input_index[v] == std::numeric_limits<std::size_t>::max()) continue;
-    ++from_input;
-    EXPECT_EQ(input_point[v], b.original.input_points[input_index[v]]);
-    EXPECT_GE(b.report.kept_side * b.plane.signed_distance(mesh.point(v)), 0.0);
-  }
+  const std::size_t from_input =
+      count_input_vertices(mesh, b.original.input_points, b.plane, b.report.kept_side, 0.0, false);
   EXPECT_GT(from_input, b.original.mesh.number_of_vertices() / 3);
   const auto input_face = input_face_index_map(mesh);
   for (Face_index f : mesh.faces()) EXPECT_LT(input_face[f], b.original.report.input_faces);
@@ -470,17 +481,7 @@ TEST(MirrorHalves, TheHalfWithFewerPiecesGivesTheLayout) {
         EXPECT_EQ(new_side[f], static_cast<int>(p % 2));
         EXPECT_GT(kept_side * (p % 2 == 0 ? 1 : -1) * plane.signed_distance(face_centroid(rebuilt, f)), -1e-12);
       }
-    const auto rebuilt_input = input_vertex_index_map(rebuilt);
-    const auto rebuilt_point = input_point_map(rebuilt);
-    std::size_t carried = 0;
-    for (Vertex_index v : rebuilt.vertices()) {
-      if (rebuilt_input[v] == std::numeric_limits<std::size_t>::max()) continue;
-      ++carried;
-      EXPECT_EQ(rebuilt_point[v], prepared.input_points[rebuilt_input[v]]);
-      EXPECT_LT(CGAL::squared_distance(rebuilt.point(v), prepared.input_points[rebuilt_input[v]]), 1e-24);
-      EXPECT_GT(kept_side * plane.signed_distance(rebuilt.point(v)), -1e-12);
-    }
-    EXPECT_EQ(carried, input_vertices);
+    EXPECT_EQ(count_input_vertices(rebuilt, prepared.input_points, plane, kept_side, 1e-12, true), input_vertices);
   }
 }
 
