@@ -531,6 +531,70 @@ TEST(MirrorHalves, MirrorPairsJoinWithACentreDartWhereTheyMustOnly) {
   }
 }
 
+// The cone's base cut into a strip across the plane and the two sides of that strip: the
+// strip's halves join across the plane, and the strip then takes in the pair beside it (the
+// base is flat: the union passes, its own mirror image, convex); the side and the base do not
+// join (the closed cone does not lie flat). Told not to, the pair stays.
+TEST(MirrorHalves, APieceItsOwnMirrorImageTakesInThePairBesideIt) {
+  constexpr int rings = 8;
+  for (bool absorb : {true, false}) {
+    Mirror_plane plane;
+    plane.normal = Vector_3(1, 0, 0);
+    Prepared_mesh prepared =
+        make_mirror_symmetric(prepare_mesh(test::soup_of(cone(rings, 32)), Preparation_options{false}), plane);
+    Surface_mesh& mesh = prepared.mesh;
+    const auto side = mesh.property_map<Face_index, int>("f:mirror_side").first;
+    std::vector<std::size_t> label(mesh.number_of_faces());
+    std::size_t base_faces = 0;
+    for (Face_index f : mesh.faces()) {
+      const Point_3 c = face_centroid(mesh, f);
+      const std::size_t part = c.z() > 1e-9 ? 0 : std::abs(c.x()) < 0.3 ? 1 : 2;  // side, strip, rest
+      label[f] = 3 * static_cast<std::size_t>(side[f]) + part;
+      base_faces += part != 0;
+    }
+    std::vector<Flattened_patch> pieces = pieces_of(mesh, label, 6);
+    Mirror_half_options same_half;
+    same_half.layout_from_fewer_pieces = false;
+    mirror_kept_half(prepared, plane, pieces, same_half);
+    ASSERT_EQ(pieces.size(), 6u);
+    Developable_patch_options test;
+    test.local.test.threshold = 0.05;
+    Mirror_pair_merge_options merge;
+    merge.absorb_into_symmetric_pieces = absorb;
+    const Mirror_pair_merge_result merged = merge_mirror_pairs(prepared, pieces, test, {}, merge);
+    EXPECT_EQ(merged.merged, 2u);  // the side with its centre dart, the strip whole
+    EXPECT_EQ(merged.darted, 1u);
+    EXPECT_EQ(merged.absorbed, absorb ? 1u : 0u);
+    ASSERT_EQ(pieces.size(), absorb ? 2u : 4u);
+    const Surface_mesh& joined = prepared.mesh;
+    const auto seams = joined.property_map<Edge_index, bool>("e:seam").first;
+    const auto seam_vertices = joined.property_map<Vertex_index, bool>("v:seam").first;
+    const auto hard = joined.property_map<Edge_index, bool>("e:hard_seam").first;
+    bool whole_base = false;
+    for (const Flattened_patch& p : pieces) {
+      const Patch_view view(joined, seams, seam_vertices, p.faces);
+      EXPECT_TRUE(view.is_disc());
+      EXPECT_LE(p.delta, 0.05);
+      EXPECT_EQ(p.flipped_faces, 0u);
+      std::size_t in_base = 0;
+      for (Face_index f : p.faces) in_base += face_centroid(joined, f).z() < 1e-9;
+      whole_base = whole_base || (in_base == base_faces && p.faces.size() == base_faces);
+    }
+    EXPECT_EQ(whole_base, absorb);
+    // No seam inside the base once it is one piece; the plane a hard seam only where it stays one.
+    std::size_t base_seams = 0;
+    for (Edge_index e : joined.edges()) {
+      EXPECT_TRUE(!hard[e] || seams[e]);
+      const Halfedge_index h = joined.halfedge(e);
+      const bool in_base = joined.point(joined.source(h)).z() < 1e-9 && joined.point(joined.target(h)).z() < 1e-9 &&
+                           std::hypot(joined.point(joined.source(h)).x(), joined.point(joined.source(h)).y()) < 1 - 1e-9;
+      base_seams += in_base && seams[e];
+    }
+    if (absorb) EXPECT_EQ(base_seams, 0u);
+    else EXPECT_GT(base_seams, 0u);
+  }
+}
+
 // Edges put in order along the path they make, from one end; a loop, a branch or two paths
 // apart make none.
 TEST(MirrorHalves, EdgesAsOpenPath) {

@@ -285,9 +285,20 @@ PLUSHSEG_DECL Final_flattening_result finalize_flattening(Prepared_mesh& prepare
                                                    const Developable_patch_options& patch_options,
                                                    Final_flattening_options options = {});
 
+struct Mirror_pair_merge_options {
+  /// A union that fails whole tried again with a centre dart.
+  bool centre_darts = true;
+  /// After the pairs: the mirror pairs and the pieces their own mirror image beside a piece its
+  /// own mirror image joined to it where the union passes and keeps its shape. Measured
+  /// (pieces, before → after): triceratops 63 → 59, bear 55 → 51, cow 51 → 49, spot 49 → 44,
+  /// scorpion 103 → 101, fish 20 → 18; the others unchanged (docs/measurements.md).
+  bool absorb_into_symmetric_pieces = true;
+};
+
 struct Mirror_pair_merge_result {
   std::size_t merged = 0;  ///< pairs joined into one piece
   std::size_t darted = 0;  ///< of those, the ones joined with a centre dart
+  std::size_t absorbed = 0;  ///< unions with a piece its own mirror image (Mirror_pair_merge_options)
 };
 
 /// After mirror_kept_half(): each piece and its mirror image that meet along the mirror plane
@@ -296,11 +307,18 @@ struct Mirror_pair_merge_result {
 /// the final flattening equalises) passes the test and has every side within half the allowed
 /// mismatch. A union that fails whole is tried with the plane seam kept from one end of their
 /// common run (one path of two edges or more): a centre dart, as symmetric as the piece, the
-/// shortest that passes up to three quarters of the run. The plane stays a seam only where a merge fails. Pieces keep their order, a union
-/// in its first piece's place. Updates "e:seam", "v:seam", "e:hard_seam" and "f:patch".
+/// shortest that passes up to three quarters of the run. The plane stays a seam only where a
+/// merge fails. Then each piece that is its own mirror image takes in the mirror pairs and such
+/// pieces beside it, the smallest first, where the union passes the same way (one piece, its
+/// own mirror image, so one test covers both sides) and keeps its shape (Compact_shape, as
+/// seam removal judges merges: well shaped, or no worse than the larger part; scraps of up to
+/// `options.small_piece_faces` faces not judged); hard seams off the plane stay. Pieces keep
+/// their order, a union in its first piece's place. Updates "e:seam", "v:seam", "e:hard_seam"
+/// and "f:patch".
 PLUSHSEG_DECL Mirror_pair_merge_result merge_mirror_pairs(Prepared_mesh& prepared, std::vector<Flattened_patch>& pieces,
                                                           const Developable_patch_options& patch_options,
-                                                          Final_flattening_options options = {});
+                                                          Final_flattening_options options = {},
+                                                          const Mirror_pair_merge_options& merge = {});
 
 }  // namespace plushseg
 

@@ -82,6 +82,7 @@ struct Command_line {
   std::string up = "y";
   std::string symmetry = "auto";
   bool merge_mirror_pairs = true;
+  plushseg::Mirror_pair_merge_options mirror_merge;
 };
 
 // CLI11's NonNegativeNumber prints the largest double in its message; say it plainly.
@@ -276,6 +277,11 @@ void add_options(CLI::App& app, Command_line& cl) {
                  "With a symmetric layout, merge each piece with its mirror image across the centre seam "
                  "where the union passes the test, whole or with a centre dart along the plane: one piece "
                  "cut once instead of two")
+      ->capture_default_str();
+  app.add_option("--absorb-mirror-pairs", cl.mirror_merge.absorb_into_symmetric_pieces,
+                 "With --merge-mirror-pairs, join to each piece that is its own mirror image the mirror pairs "
+                 "and such pieces beside it where the union passes the test and keeps its shape: a gusset "
+                 "that takes in the two sides it sits between")
       ->capture_default_str();
   app.add_option("--up", cl.up,
                  "The toy's up axis in the file: grain lines follow it, pictures stand on it")
@@ -599,7 +605,8 @@ int run(Command_line& cl) {
       const auto mirror_start = clock::now();
       const plushseg::Mirror_half_remap remap = plushseg::mirror_kept_half(prepared, symmetry->plane, pieces);
       layout_side = remap.layout_side;
-      if (cl.merge_mirror_pairs) merged_mirror_pairs = plushseg::merge_mirror_pairs(prepared, pieces, merging, final_options);
+      if (cl.merge_mirror_pairs)
+        merged_mirror_pairs = plushseg::merge_mirror_pairs(prepared, pieces, merging, final_options, cl.mirror_merge);
       std::vector<bool> carried(mesh.number_of_edges(), false);
       for (std::size_t e = 0; e < initial_seams.size() && e < remap.edge.size(); ++e)
         if (initial_seams[e])
@@ -625,6 +632,11 @@ int run(Command_line& cl) {
       plushseg::internal::label_faces_by_piece(mesh, pieces);  // the rebuilt mesh's maps
       seam_map = mesh.property_map<plushseg::Edge_index, bool>("e:seam").first;
       patch = mesh.property_map<plushseg::Face_index, std::size_t>("f:patch").first;
+      // A scrap the mirror merges joined to a larger piece is no longer left.
+      scraps.clear();
+      for (plushseg::Scrap_left& left : finalized.scraps_left)
+        if (pieces[patch[left.faces.front()]].faces.size() == left.faces.size()) scraps.push_back(std::move(left));
+      finalized.scraps_left = std::move(scraps);
       symmetry_seconds += std::chrono::duration<double>(clock::now() - mirror_start).count();
     }
     patches = pieces.size();

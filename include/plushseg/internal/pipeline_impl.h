@@ -512,7 +512,8 @@ PLUSHSEG_DECL Final_flattening_result finalize_flattening(Prepared_mesh& prepare
 PLUSHSEG_DECL Mirror_pair_merge_result merge_mirror_pairs(Prepared_mesh& prepared,
                                                           std::vector<Flattened_patch>& pieces,
                                                           const Developable_patch_options& patch_options,
-                                                          Final_flattening_options options) {
+                                                          Final_flattening_options options,
+                                                          const Mirror_pair_merge_options& merge) {
   Surface_mesh& mesh = prepared.mesh;
   const internal::Seam_maps m(mesh);
   options.test = internal::stage_test(patch_options);
@@ -547,6 +548,12 @@ PLUSHSEG_DECL Mirror_pair_merge_result merge_mirror_pairs(Prepared_mesh& prepare
       set_seam(mesh, m.seams, m.seam_vertices, e, true);
     }
   };
+  const auto close_seams = [&](const std::vector<Edge_index>& between) {
+    for (Edge_index e : between) {
+      m.hard[e] = was_hard[e];
+      set_seam(mesh, m.seams, m.seam_vertices, e, true);
+    }
+  };
   const auto union_layout = [&](const std::vector<Face_index>& faces, const std::vector<Edge_index>& between,
                                 const std::vector<Edge_index>& closed) {
     open_seams(between, closed);
@@ -561,10 +568,7 @@ PLUSHSEG_DECL Mirror_pair_merge_result merge_mirror_pairs(Prepared_mesh& prepare
         r.passes = r.passes && worst_run_error(boundary_run_targets(view), r.uv) <= options.max_mismatch / 2;
       }
     }
-    for (Edge_index e : between) {
-      m.hard[e] = was_hard[e];
-      set_seam(mesh, m.seams, m.seam_vertices, e, true);
-    }
+    close_seams(between);
     return r;
   };
   // The union of a and b in a's place, b gone.
@@ -579,6 +583,84 @@ PLUSHSEG_DECL Mirror_pair_merge_result merge_mirror_pairs(Prepared_mesh& prepare
     for (Face_index f : pieces[a].faces) piece_of[f] = a;
   };
   Mirror_pair_merge_result result;
+  // whole[a]: piece a is its own mirror image (a joined pair, in its first piece's place).
+  std::vector<char> whole(pieces.size(), 0);
+  // Each piece its own mirror image joined to the mirror pairs and such pieces beside it, the
+  // smallest first, where the union passes as one piece (its own mirror image again: one test
+  // covers both sides) and keeps its shape as seam removal judges it (Compact_shape: well
+  // shaped, or no worse than the larger part; a scrap's union is not judged). Seams off the
+  // plane that are hard stay.
+  const auto absorb_into_whole_pieces = [&] {
+    const Compact_shape judge;
+    const auto shape_quality = [&](std::size_t k) {
+      return judge.quality(judge(Patch_view(mesh, m.seams, m.seam_vertices, pieces[k].faces), pieces[k].uv));
+    };
+    // Unions that failed, by their parts' face counts (a part that grows is tried again).
+    std::set<std::vector<std::size_t>> failed;
+    for (bool again = true; again;) {
+      again = false;
+      for (std::size_t s = 0; s < pieces.size(); ++s) {
+        if (gone[s] || !whole[s]) continue;
+        std::set<std::size_t> beside;
+        for (Face_index f : pieces[s].faces)
+          for (Halfedge_index h : CGAL::halfedges_around_face(mesh.halfedge(f), mesh)) {
+            const Halfedge_index o = mesh.opposite(h);
+            if (mesh.is_border(o)) continue;
+            const std::size_t q = piece_of[mesh.face(o)];
+            if (q != s) beside.insert(whole[q] ? q : q - q % 2);
+          }
+        std::vector<std::vector<std::size_t>> partners;
+        for (std::size_t q : beside) partners.push_back(whole[q] ? std::vector<std::size_t>{q} : std::vector<std::size_t>{q, q + 1});
+        const auto area = [&](const std::vector<std::size_t>& parts) {
+          double sum = 0;
+          for (std::size_t k : parts) sum += pieces[k].area;
+          return sum;
+        };
+        std::stable_sort(partners.begin(), partners.end(),
+                         [&](const auto& x, const auto& y) { return area(x) < area(y); });
+        for (const std::vector<std::size_t>& partner : partners) {
+          std::vector<std::size_t> all = partner;
+          all.insert(all.begin(), s);
+          std::vector<std::size_t> key;
+          for (std::size_t k : all) key.insert(key.end(), {k, pieces[k].faces.size()});
+          if (failed.count(key)) continue;
+          std::vector<Edge_index> between;
+          bool hard = false;
+          for (std::size_t i = 0; i < all.size(); ++i)
+            for (std::size_t j = i + 1; j < all.size(); ++j)
+              for (Edge_index e : shared_edges(all[i], all[j])) {
+                between.push_back(e);
+                const Halfedge_index h = mesh.halfedge(e);
+                hard = hard || (m.hard[e] && side[mesh.face(h)] == side[mesh.face(mesh.opposite(h))]);
+              }
+          std::vector<Face_index> faces;
+          std::size_t scrap_faces = 0;
+          for (std::size_t k : all) faces.insert(faces.end(), pieces[k].faces.begin(), pieces[k].faces.end());
+          for (std::size_t k : partner) scrap_faces = std::max(scrap_faces, pieces[k].faces.size());
+          Developability_result layout;
+          if (!hard) layout = union_layout(faces, between, {});
+          if (layout.passes) {
+            const double larger_quality = shape_quality(area(partner) > pieces[s].area ? partner.front() : s);
+            open_seams(between, {});
+            const Patch_view view(mesh, m.seams, m.seam_vertices, faces);
+            const Piece_shape shape = judge(view, layout.uv);
+            if (scrap_faces <= options.small_piece_faces || judge.acceptable(shape) ||
+                judge.quality(shape) >= larger_quality) {
+              layout.tester = pieces[s].tester;
+              pieces[s] = make_flattened_patch(view, std::move(faces), std::move(layout), pieces[s].area + area(partner));
+              for (std::size_t k : partner) gone[k] = 1;
+              for (Face_index f : pieces[s].faces) piece_of[f] = s;
+              ++result.absorbed;
+              again = true;
+              break;
+            }
+            close_seams(between);
+          }
+          failed.insert(std::move(key));
+        }
+      }
+    }
+  };
   for (std::size_t a = 0; a + 1 < pieces.size(); a += 2) {
     const std::size_t b = a + 1;
     if (side[pieces[a].faces.front()] != 0 || side[pieces[b].faces.front()] != 1 ||
@@ -596,7 +678,8 @@ PLUSHSEG_DECL Mirror_pair_merge_result merge_mirror_pairs(Prepared_mesh& prepare
     // chin). The shortest that passes from either end, up to three quarters of the run: the
     // first quarter that passes, then bisection below it. (Not bisection over the whole run:
     // a dart longer than the curvature needs does not open, its sides touch in the layout.)
-    const std::vector<Edge_index> run = dart ? std::vector<Edge_index>() : internal::edges_as_open_path(mesh, shared);
+    const std::vector<Edge_index> run =
+        dart || !merge.centre_darts ? std::vector<Edge_index>() : internal::edges_as_open_path(mesh, shared);
     for (bool from_start : {true, false}) {
       if (run.size() < 2) break;
       const auto part = [&](std::size_t length) {
@@ -632,7 +715,9 @@ PLUSHSEG_DECL Mirror_pair_merge_result merge_mirror_pairs(Prepared_mesh& prepare
     join(a, b, std::move(faces), shared, *dart, std::move(layout));
     ++result.merged;
     result.darted += !dart->empty();
+    whole[a] = 1;
   }
+  if (merge.absorb_into_symmetric_pieces) absorb_into_whole_pieces();
   std::vector<Flattened_patch> kept;
   for (std::size_t k = 0; k < pieces.size(); ++k)
     if (!gone[k]) kept.push_back(std::move(pieces[k]));
