@@ -22,9 +22,9 @@ namespace {
 
 using test::Temporary_directory;
 
-// A cube of side `side` (file units), each face an n × n grid of squares split in two, with
-// one OBJ material per face.
-std::string cube_obj(double side, int n) {
+// A box of sides `size` (file units), each face an n × n grid of rectangles split in two,
+// with one OBJ material per face.
+std::string box_obj(const std::array<double, 3>& size, int n) {
   std::ostringstream obj;
   std::map<std::array<long, 3>, int> index;
   std::vector<std::array<long, 3>> points;
@@ -56,10 +56,13 @@ std::string cube_obj(double side, int n) {
           }
         }
     }
-  for (const auto& p : points) obj << "v " << p[0] * side / n << ' ' << p[1] * side / n << ' ' << p[2] * side / n << "\n";
+  for (const auto& p : points) obj << "v " << p[0] * size[0] / n << ' ' << p[1] * size[1] / n << ' ' << p[2] * size[2] / n << "\n";
   obj << faces.str();
   return obj.str();
 }
+
+// A cube of side `side`, as box_obj().
+std::string cube_obj(double side, int n) { return box_obj({side, side, side}, n); }
 
 // The whole pipeline and the sheet, as the tool runs them.
 struct Sheet_run {
@@ -388,6 +391,91 @@ TEST(PatternSheet, MirrorImagePiecesAreDrawnOnceAndCutReversed) {
   }
   EXPECT_EQ(pairs, 1);
   expect_matching_notches(run.sheet);
+}
+
+// A box (100 × 60 × 40 mm, a face per material) mirrors onto itself across x = 50, the plane
+// of the shortest cut. Cut as the tool cuts a symmetric toy, the four faces across the plane
+// are drawn as their halves on the fold, exactly: 50 × 60 and 50 × 40, the cutting line the
+// allowance outside on the three other sides and ending at the fold, which runs the whole
+// height of the cutting line. The two ends are one piece cut twice. Told not to, the whole
+// faces are drawn.
+TEST(PatternSheet, SymmetricPiecesAcrossThePlaneAreDrawnOnTheFold) {
+  Temporary_directory dir;
+  Read_options read;
+  read.labels = Face_label_source::obj_material;
+  Prepared_mesh prepared = load_mesh(dir.write("box.obj", box_obj({100, 60, 40}, 6)), read);
+  const Mirror_symmetry symmetry = find_mirror_symmetry(prepared.mesh);
+  ASSERT_TRUE(symmetry.symmetric);
+  prepared = make_mirror_symmetric(prepared, symmetry.plane);
+  Structural_seam_options structural;
+  structural.label_seams = true;
+  Structural_seams seams = generate_structural_seams(prepared, structural);
+  const Developable_patch_options patches;
+  std::vector<Flattened_patch> pieces =
+      remove_unneeded_seams(prepared, seams, generate_developable_patches(prepared, seams, patches), patches).pieces;
+  finalize_flattening(prepared, seams, pieces, patches);
+  mirror_kept_half(prepared, symmetry.plane, pieces);
+  merge_mirror_pairs(prepared, pieces, patches);
+  ASSERT_EQ(pieces.size(), 6u);
+  constexpr double a = 6;  // the allowance
+  for (bool fold : {true, false}) {
+    io::Sheet_options options;  // file units are millimetres
+    options.allowance = a;
+    options.place_on_fold = fold;
+    const io::Pattern_sheet sheet = io::make_pattern_sheet(prepared, pieces, options);
+    EXPECT_EQ(sheet.pieces_to_cut, 6u);
+    ASSERT_EQ(sheet.pieces.size(), 3u);
+    EXPECT_TRUE(io::pieces_are_disjoint(sheet));
+    std::multiset<long> folded_heights;
+    for (const io::Sheet_piece& piece : sheet.pieces) {
+      EXPECT_EQ(piece.copies, 2) << piece.name;
+      const bool end = std::abs(std::abs(area(piece.sewing)) - 60 * 40) < 1;
+      EXPECT_EQ(piece.on_fold, fold && !end) << piece.name;
+      for (const Point_2& p : piece.cutting.front()) EXPECT_NEAR(distance_to_polygon(p, piece.sewing), a, 0.025);
+      if (!piece.on_fold) {
+        EXPECT_EQ(io::cut_text(piece).find("fold"), std::string::npos);
+        continue;
+      }
+      const double height = std::abs(area(piece.sewing)) / 50;  // the half is 50 wide
+      folded_heights.insert(std::lround(height));
+      EXPECT_NEAR(std::abs(area(piece.sewing)), 50 * height, 1e-3 * 50 * height);
+      EXPECT_EQ(io::cut_text(piece), "cut 2 on fold");
+      // The fold: the sewing line's closing edge on it, the cutting line's edge along it.
+      EXPECT_NEAR(std::sqrt(CGAL::squared_distance(piece.fold_from, piece.fold_to)), height + 2 * a, 0.05);
+      EXPECT_NEAR(std::sqrt(CGAL::squared_distance(piece.sewing.back(), piece.sewing.front())), height, 1e-3);
+      ASSERT_EQ(piece.cutting.size(), 1u);
+      const double rounded = (50 + a) * (height + 2 * a) - 2 * a * a * (1 - M_PI / 4);
+      EXPECT_NEAR(std::abs(area(piece.cutting.front())), rounded, 2e-4 * rounded);
+      // The two long sides run on across the fold, their halves drawn; of the two short ones
+      // one is drawn, sewn to both ends.
+      ASSERT_EQ(piece.seams.size(), 3u);
+      std::size_t to_fold = 0;
+      for (const io::Sheet_seam_side& side : piece.seams) {
+        if (side.to_fold) {
+          ++to_fold;
+          EXPECT_NEAR(side.length, 50, 1e-3);
+        } else {
+          EXPECT_NEAR(side.length, height, 1e-3);
+          EXPECT_EQ(side.partners.size(), 2u) << side.label;
+        }
+      }
+      EXPECT_EQ(to_fold, 2u);
+      bool says_so = false;
+      for (const io::Sheet_label& label : io::place_piece_labels(piece, io::sheet_text_measure()))
+        says_so = says_so || label.text == "place on fold";
+      EXPECT_TRUE(says_so);
+    }
+    EXPECT_EQ(folded_heights, fold ? std::multiset<long>({40, 60}) : std::multiset<long>());
+    // Each side's partners name it back, through the labels the fold gave away.
+    for (const auto& piece : sheet.pieces)
+      for (const auto& side : piece.seams)
+        for (const std::string& label : side.partners) {
+          const io::Sheet_seam_side* other = find_side(sheet, label);
+          ASSERT_NE(other, nullptr) << side.label << " -> " << label;
+          EXPECT_NE(std::find(other->partners.begin(), other->partners.end(), side.label), other->partners.end())
+              << side.label << " -> " << label;
+        }
+  }
 }
 
 // Both sides of every seam agree to 0.5 % on every data mesh, with no flip and no overlap.

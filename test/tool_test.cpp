@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <sys/wait.h>
@@ -810,4 +811,26 @@ TEST(Tool, MakesTheLayoutOfASymmetricToySymmetric) {
   EXPECT_FALSE(x["layout_made_symmetric"].get<bool>());  // only for the whole pipeline
 
   EXPECT_EQ(run_tool(test::data_path("triceratops.off") + " -o " + dir.file("w") + " --symmetry w", dir).status, 2);
+}
+
+// The torus' pieces across its mirror plane that mirror onto themselves are drawn as halves on
+// the fold: as many pattern pieces and pieces to cut as drawn whole, on a smaller sheet.
+TEST(Tool, SymmetricPiecesGoOnTheFoldUnlessTold) {
+  Temporary_directory dir;
+  std::map<bool, nlohmann::json> sheet;
+  for (bool fold : {true, false}) {
+    const std::string out = dir.file(fold ? "fold" : "whole");
+    ASSERT_EQ(run_tool(test::data_path("torus.obj") + " -o " + out + " --size 30cm -q --place-on-fold " +
+                           (fold ? "true" : "false"), dir).status, 0);
+    sheet[fold] = nlohmann::json::parse(read_file(out + "/report.json"))["sheet"];
+  }
+  std::size_t folded = 0;
+  for (const auto& piece : sheet[true]["pieces"]) folded += piece["on_fold"].get<bool>();
+  for (const auto& piece : sheet[false]["pieces"]) EXPECT_FALSE(piece["on_fold"].get<bool>());
+  EXPECT_GT(folded, 0u);
+  EXPECT_EQ(sheet[true]["pattern_pieces"], sheet[false]["pattern_pieces"]);
+  EXPECT_EQ(sheet[true]["fabric_pieces"], sheet[false]["fabric_pieces"]);
+  EXPECT_LT(sheet[true]["width"].get<double>() * sheet[true]["height"].get<double>(),
+            sheet[false]["width"].get<double>() * sheet[false]["height"].get<double>());
+  EXPECT_TRUE(sheet[true]["pieces_disjoint"].get<bool>());
 }

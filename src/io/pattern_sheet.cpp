@@ -130,6 +130,8 @@ void move_piece(Sheet_piece& piece, const Motion& m) {
   piece.label_at = m(piece.label_at);
   piece.grain_from = m(piece.grain_from);
   piece.grain_to = m(piece.grain_to);
+  piece.fold_from = m(piece.fold_from);
+  piece.fold_to = m(piece.fold_to);
 }
 
 // Samples of a closed outline at equal arc length, centred on its centroid.
@@ -263,6 +265,238 @@ std::vector<std::pair<double, double>> pack(const std::vector<std::pair<double, 
   return at;
 }
 
+
+// Puts the grain line through the piece's label point, along `down`, short enough to stay
+// inside the sewing line (a branchy piece's interior point is near some outline): a grain
+// line is only a direction.
+void place_grain_line(Sheet_piece& piece, const Vector_2& down) {
+  double size = 0;
+  for (const Point_2& q : piece.sewing) size = std::max(size, std::sqrt(CGAL::squared_distance(q, piece.label_at)));
+  double half = std::min(0.3 * size, 40.0);
+  for (int k = 0; k < 6; ++k) {
+    const Point_2 a = piece.label_at - half * down, b = piece.label_at + half * down;
+    if (inside(a, piece.sewing) && inside(b, piece.sewing)) break;
+    half *= 0.6;
+  }
+  piece.grain_from = piece.label_at - half * down;
+  piece.grain_to = piece.label_at + half * down;
+}
+
+// What the layout says of a piece across the mirror plane: the points of its edges on the
+// plane (between faces of both sides, not seams), and the centre of its kept side's faces.
+struct Fold_candidate {
+  std::vector<Point_2> on_plane;
+  Point_2 kept_centre = Point_2(0, 0);
+};
+
+// A line of the sheet, and which side of it a point lies on (snapped to 0 within `eps`).
+struct Fold_line {
+  Point_2 at;
+  Vector_2 normal;  ///< unit, towards the half that is drawn
+  double eps = 1e-6;
+  double side(const Point_2& q) const {
+    const double s = (q - at) * normal;
+    return std::abs(s) <= eps ? 0.0 : s;
+  }
+  Point_2 onto(const Point_2& q) const { return q - ((q - at) * normal) * normal; }
+  Point_2 reflect(const Point_2& q) const { return q - 2 * ((q - at) * normal) * normal; }
+  Point_2 crossing(const Point_2& p, const Point_2& q) const {
+    const double a = (p - at) * normal, b = (q - at) * normal;
+    return p + (a / (a - b)) * (q - p);
+  }
+};
+
+// The parts of a polyline on the drawn side of the line (points on it included), cut where it
+// crosses; with the arc length along `line` where each part starts.
+std::vector<std::pair<std::vector<Point_2>, double>> drawn_parts(const std::vector<Point_2>& line, const Fold_line& fold) {
+  std::vector<std::pair<std::vector<Point_2>, double>> parts;
+  std::vector<Point_2> part;
+  double arc = 0, start = 0;
+  const auto close = [&] {
+    if (part.size() >= 2 && polyline_length(part) > 1e-9) parts.emplace_back(part, start);
+    part.clear();
+  };
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const double s = fold.side(line[i]);
+    if (s >= 0) {
+      if (part.empty()) start = arc;
+      part.push_back(s == 0 ? fold.onto(line[i]) : line[i]);
+    }
+    if (i + 1 == line.size()) break;
+    const double t = fold.side(line[i + 1]);
+    const double length = std::sqrt(CGAL::squared_distance(line[i], line[i + 1]));
+    if ((s > 0 && t < 0) || (s < 0 && t > 0)) {
+      const Point_2 x = fold.crossing(line[i], line[i + 1]);
+      if (s < 0) start = arc + std::sqrt(CGAL::squared_distance(line[i], x));
+      part.push_back(x);
+      if (s > 0) close();
+    } else if (s == 0 && t < 0) {
+      close();
+    }
+    arc += length;
+  }
+  close();
+  return parts;
+}
+
+// Draws `piece` as its half on the drawn side of its plane points' line, to be placed on the
+// fold, where its outline mirrors onto itself across that line (within `tolerance` mm) and
+// crosses it twice. The sides on the other half go, their labels aliased to their mirror
+// images' (with their partners); sides across the fold keep their half. False, and the piece
+// unchanged, where it cannot be folded.
+bool fold_piece(Sheet_piece& piece, const Fold_candidate& candidate, double tolerance,
+                std::map<std::string, std::string>& alias) {
+  if (candidate.on_plane.size() < 2) return false;
+  // The line: the principal axis of the plane points.
+  double cx = 0, cy = 0;
+  for (const Point_2& q : candidate.on_plane) cx += q.x(), cy += q.y();
+  const double n = static_cast<double>(candidate.on_plane.size());
+  Fold_line fold;
+  fold.at = Point_2(cx / n, cy / n);
+  std::vector<Point_2> centred;
+  for (const Point_2& q : candidate.on_plane) centred.push_back(Point_2(q.x() - fold.at.x(), q.y() - fold.at.y()));
+  const double angle = principal_angle(centred);
+  fold.normal = Vector_2(-std::sin(angle), std::cos(angle));
+  if ((candidate.kept_centre - fold.at) * fold.normal < 0) fold.normal = -fold.normal;
+  // The plane's points lie on the line to within the layout's asymmetry: so close, a point is on it.
+  fold.eps = tolerance / 4;
+  for (const Point_2& q : candidate.on_plane)
+    if (std::abs((q - fold.at) * fold.normal) > tolerance) return false;  // no straight centre line
+  // The outline and its mirror image.
+  std::vector<Point_2> closed = piece.sewing;
+  closed.push_back(piece.sewing.front());
+  const double outline = polyline_length(closed);
+  for (int k = 0; k < 256; ++k)
+    if (distance_to_outline(fold.reflect(point_along_line(closed, outline * k / 256).first), piece.sewing) > tolerance)
+      return false;
+  // The half: the outline clipped to the drawn side; it must cross the line twice.
+  std::vector<int> signs;  // of the points off the line, in order around
+  for (const Point_2& q : piece.sewing)
+    if (const double s = fold.side(q); s != 0) signs.push_back(s > 0 ? 1 : -1);
+  int changes = 0;
+  for (std::size_t i = 0; i < signs.size(); ++i) changes += signs[i] != signs[(i + 1) % signs.size()];
+  if (changes != 2) return false;
+  std::vector<Point_2> half;
+  for (std::size_t i = 0; i < piece.sewing.size(); ++i) {
+    const Point_2 &p = piece.sewing[i], &q = piece.sewing[(i + 1) % piece.sewing.size()];
+    const double s = fold.side(p), t = fold.side(q);
+    if (s >= 0) half.push_back(s == 0 ? fold.onto(p) : p);
+    if ((s > 0 && t < 0) || (s < 0 && t > 0)) half.push_back(fold.crossing(p, q));
+  }
+  // The fold: the longest edge of the half along the line, made its closing edge.
+  std::size_t fold_edge = half.size();
+  double longest = 0;
+  for (std::size_t i = 0; i < half.size(); ++i) {
+    const Point_2 &p = half[i], &q = half[(i + 1) % half.size()];
+    const double l = std::sqrt(CGAL::squared_distance(p, q));
+    if (fold.side(p) == 0 && fold.side(q) == 0 && l > longest) {
+      longest = l;
+      fold_edge = i;
+    }
+  }
+  if (fold_edge == half.size() || half.size() < 3) return false;
+  std::rotate(half.begin(), half.begin() + static_cast<std::ptrdiff_t>((fold_edge + 1) % half.size()), half.end());
+  // A fold much shorter than the piece along it (the outline crossing close to a notch) is no
+  // edge to lay on the fabric's fold.
+  const Vector_2 along(fold.normal.y(), -fold.normal.x());
+  double low = std::numeric_limits<double>::infinity(), high = -low;
+  for (const Point_2& q : half) {
+    low = std::min(low, (q - fold.at) * along);
+    high = std::max(high, (q - fold.at) * along);
+  }
+  if (longest < 0.3 * (high - low)) return false;
+  const double whole_area = polygon_area(piece.sewing), half_area = polygon_area(half);
+  if (!(std::abs(2 * half_area - whole_area) <= 0.05 * whole_area)) return false;
+  // The sides: kept, halved at the fold, or gone to their mirror images.
+  std::vector<Sheet_seam_side> kept, gone;
+  for (const Sheet_seam_side& side : piece.seams) {
+    const auto parts = drawn_parts(side.line, fold);
+    if (parts.size() > 1) return false;
+    if (parts.empty()) {
+      gone.push_back(side);
+      continue;
+    }
+    Sheet_seam_side drawn = side;
+    drawn.line = parts.front().first;
+    drawn.length = polyline_length(drawn.line);
+    drawn.to_fold = std::any_of(side.line.begin(), side.line.end(), [&](const Point_2& q) { return fold.side(q) < 0; });
+    // Unfolded, the side is its drawn half twice: as long as it was, to the seams' tolerance.
+    if (drawn.to_fold && std::abs(2 * drawn.length - side.length) > 0.001 * side.length) return false;
+    drawn.notch_arc.clear();
+    for (double a : side.notch_arc)
+      if (a >= parts.front().second - 1e-9 && a - parts.front().second <= drawn.length + 1e-9)
+        drawn.notch_arc.push_back(a - parts.front().second);
+    kept.push_back(std::move(drawn));
+  }
+  for (const Sheet_seam_side& side : gone) {
+    const Point_2 middle = fold.reflect(point_along_line(side.line, side.length / 2).first);
+    Sheet_seam_side* image = nullptr;
+    double nearest = std::numeric_limits<double>::infinity();
+    for (Sheet_seam_side& other : kept) {
+      if (other.to_fold) continue;
+      const double d = CGAL::squared_distance(middle, point_along_line(other.line, other.length / 2).first);
+      if (d < nearest) {
+        nearest = d;
+        image = &other;
+      }
+    }
+    if (image == nullptr || std::sqrt(nearest) > 4 * tolerance + 0.01 * side.length) return false;
+    if (std::abs(image->length - side.length) > 0.001 * side.length) return false;
+    alias[side.label] = image->label;
+    image->partners.insert(image->partners.end(), side.partners.begin(), side.partners.end());
+  }
+  const Vector_2 grain = piece.grain_to - piece.grain_from;
+  piece.sewing = std::move(half);
+  piece.seams = std::move(kept);
+  std::vector<Sheet_notch> notches;
+  for (const Sheet_notch& notch : piece.notches)
+    if (fold.side(notch.at) >= 0) notches.push_back(notch);
+  piece.notches = std::move(notches);
+  piece.on_fold = true;
+  piece.fold_from = piece.sewing.back();
+  piece.fold_to = piece.sewing.front();
+  piece.label_at = interior_point(piece.sewing);
+  const double g = std::sqrt(grain.squared_length());
+  place_grain_line(piece, g > 0 ? grain / g : Vector_2(0, -1));
+  return true;
+}
+
+// The fold, from the sewing line's closing edge to all the cutting line lies along it (beyond
+// a narrow centre dart or notch, whose allowance the fold clips, the fabric folds too).
+void extend_fold_along_cut(Sheet_piece& piece, const ClipperLib::Paths& cut) {
+  const Vector_2 along = piece.fold_to - piece.fold_from;
+  const double l = std::sqrt(along.squared_length());
+  if (!(l > 0)) return;
+  const Vector_2 d = along / l;
+  double low = 0, high = l;
+  for (const auto& path : cut)
+    for (const Point_2& q : from_clipper(path)) {
+      const Vector_2 v = q - piece.fold_from;
+      if (std::abs(d.x() * v.y() - d.y() * v.x()) > 0.01) continue;  // mm: off the fold
+      low = std::min(low, v * d);
+      high = std::max(high, v * d);
+    }
+  const Point_2 from = piece.fold_from;
+  piece.fold_from = from + low * d;
+  piece.fold_to = from + high * d;
+}
+
+// The cutting line of a piece on the fold ends at the fold: no allowance beyond it.
+ClipperLib::Paths clip_at_fold(const ClipperLib::Paths& cut, const Sheet_piece& piece) {
+  const Vector_2 along = piece.fold_to - piece.fold_from;
+  const double l = std::sqrt(along.squared_length());
+  if (!(l > 0)) return cut;
+  const Vector_2 d = along / l, inward(-d.y(), d.x());
+  constexpr double far = 1e5;  // mm
+  const std::vector<Point_2> drawn_side{piece.fold_from - far * d, piece.fold_to + far * d,
+                                        piece.fold_to + far * d + far * inward, piece.fold_from - far * d + far * inward};
+  ClipperLib::Clipper clipper;
+  clipper.AddPaths(cut, ClipperLib::ptSubject, true);
+  clipper.AddPath(to_clipper(drawn_side), ClipperLib::ptClip, true);
+  ClipperLib::Paths out;
+  clipper.Execute(ClipperLib::ctIntersection, out, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+  return out;
+}
 }  // namespace
 
 std::pair<Point_2, Vector_2> point_along_line(const std::vector<Point_2>& p, double s) {
@@ -289,9 +523,12 @@ Pattern_sheet make_pattern_sheet(const Prepared_mesh& prepared,
   const auto& axes = prepared.normalization.axes;
   const Vector_3 up_working(options.up * axes[0], options.up * axes[1], options.up * axes[2]);
 
+  const auto [mirror_side, has_sides] = mesh.property_map<Face_index, int>("f:mirror_side");
+
   Pattern_sheet sheet;
   sheet.allowance = options.allowance;
   std::vector<Sheet_piece> all(pieces.size());
+  std::vector<Fold_candidate> fold_candidates(pieces.size());
   // The two sides of every seam segment, keyed by the segment's lowest edge.
   std::map<std::size_t, std::vector<std::pair<std::size_t, std::size_t>>> sides;
   for (std::size_t k = 0; k < pieces.size(); ++k) {
@@ -354,20 +591,35 @@ Pattern_sheet make_pattern_sheet(const Prepared_mesh& prepared,
       grain = grain + std::sqrt(n2) * Vector_2((mirror_x ? -1 : 1) * d.x(), d.y());
     }
     piece.label_at = interior_point(piece.sewing);
-    double size = 0;
-    for (const Point_2& q : piece.sewing) size = std::max(size, std::sqrt(CGAL::squared_distance(q, piece.label_at)));
     const double g = std::sqrt(grain.squared_length());
-    const Vector_2 down = g > 0 ? -grain / g : Vector_2(0, -1);  // plush pile strokes down the toy
-    // Short enough to stay inside most pieces: a grain line is only a direction.
-    double half = std::min(0.3 * size, 40.0);
-    // Inside the sewing line (a branchy piece's interior point is near some outline).
-    for (int k = 0; k < 6; ++k) {
-      const Point_2 a = piece.label_at - half * down, b = piece.label_at + half * down;
-      if (inside(a, piece.sewing) && inside(b, piece.sewing)) break;
-      half *= 0.6;
+    place_grain_line(piece, g > 0 ? -grain / g : Vector_2(0, -1));  // plush pile strokes down the toy
+    // A piece across the mirror plane: its plane edges in the layout.
+    if (has_sides && options.place_on_fold) {
+      Fold_candidate& candidate = fold_candidates[k];
+      double kept_area = 0, kx = 0, ky = 0;
+      bool seen[2] = {false, false};
+      for (std::size_t f = 0; f < view.number_of_faces(); ++f) {
+        const int side = mirror_side[p.faces[f]];
+        seen[side != 0] = true;
+        const auto& w = view.wedges(f);
+        if (side == 0) {
+          const double a = std::abs(polygon_area({at(w[0]), at(w[1]), at(w[2])}));
+          kept_area += a;
+          kx += a * (at(w[0]).x() + at(w[1]).x() + at(w[2]).x()) / 3;
+          ky += a * (at(w[0]).y() + at(w[1]).y() + at(w[2]).y()) / 3;
+        }
+        for (Halfedge_index h : view.halfedges(f)) {
+          const Halfedge_index o = mesh.opposite(h);
+          if (seams[mesh.edge(h)] || mesh.is_border(o) || view.local_face(mesh.face(o)) < 0 ||
+              mirror_side[mesh.face(o)] == side)
+            continue;
+          candidate.on_plane.push_back(at(view.wedge_at_source(h)));
+          candidate.on_plane.push_back(at(view.wedge_at_target(h)));
+        }
+      }
+      if (!(seen[0] && seen[1]) || !(kept_area > 0)) candidate.on_plane.clear();
+      else candidate.kept_centre = Point_2(kx / kept_area, ky / kept_area);
     }
-    piece.grain_from = piece.label_at - half * down;
-    piece.grain_to = piece.label_at + half * down;
   }
   // Partners.
   for (const auto& [key, list] : sides) {
@@ -445,10 +697,17 @@ Pattern_sheet make_pattern_sheet(const Prepared_mesh& prepared,
       }
     }
   }
+  // Symmetric pieces across the plane drawn as their halves, on the fold.
+  for (std::size_t k = 0; k < all.size(); ++k)
+    if (same_as[k] < 0) fold_piece(all[k], fold_candidates[k], options.fold_tolerance, alias);
   for (Sheet_piece& piece : all)
     for (auto& side : piece.seams) {
       for (std::string& partner : side.partners)
-        if (const auto it = alias.find(partner); it != alias.end()) partner = it->second;
+        for (int hops = 0; hops < 4; ++hops) {  // a copy's side may alias a side folded away
+          const auto it = alias.find(partner);
+          if (it == alias.end()) break;
+          partner = it->second;
+        }
       std::sort(side.partners.begin(), side.partners.end());
       side.partners.erase(std::unique(side.partners.begin(), side.partners.end()), side.partners.end());
     }
@@ -494,6 +753,10 @@ Pattern_sheet make_pattern_sheet(const Prepared_mesh& prepared,
     offset.AddPath(to_clipper(piece.sewing), ClipperLib::jtRound, ClipperLib::etClosedPolygon);
     ClipperLib::Paths cut;
     offset.Execute(cut, options.allowance * clipper_scale);
+    if (piece.on_fold) {
+      cut = clip_at_fold(cut, piece);
+      extend_fold_along_cut(piece, cut);
+    }
     piece.cutting.clear();
     piece.min_x = piece.min_y = 1e300;
     piece.max_x = piece.max_y = -1e300;

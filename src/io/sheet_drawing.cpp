@@ -87,6 +87,57 @@ class Sheet_painter {
     return a;
   }
 
+  // A closed outline without its edges along the fold (none is cut there).
+  void open_outline(const std::vector<Point_2>& polygon, const Sheet_piece& piece) {
+    const Vector_2 along = piece.fold_to - piece.fold_from;
+    const double l = std::sqrt(along.squared_length());
+    const auto on_fold = [&](const Point_2& p) {
+      const Vector_2 v = p - piece.fold_from;
+      return l > 0 && std::abs(along.x() * v.y() - along.y() * v.x()) / l < 0.01;  // mm
+    };
+    cairo_new_path(cr_);
+    const std::size_t n = polygon.size();
+    std::size_t start = 0;  // a point off the fold, where the line can begin
+    while (start < n && on_fold(polygon[start])) ++start;
+    if (start == n) return;
+    cairo_move_to(cr_, x(polygon[start]), y(polygon[start]));
+    for (std::size_t i = 1; i <= n; ++i) {
+      const Point_2 &p = polygon[(start + i - 1) % n], &q = polygon[(start + i) % n];
+      if (on_fold(p) && on_fold(q)) {
+        cairo_move_to(cr_, x(q), y(q));
+      } else {
+        cairo_line_to(cr_, x(q), y(q));
+      }
+    }
+  }
+  // The fold: a dash-dot line with arrows from inside the piece pointing onto it.
+  void draw_fold(const Sheet_piece& piece) {
+    const Point_2 &from = piece.fold_from, &to = piece.fold_to;
+    const double l = std::sqrt(CGAL::squared_distance(from, to));
+    if (!(l > 0)) return;
+    const Vector_2 d = (to - from) / l, inward(-d.y(), d.x());
+    const double dash[] = {4.0, 1.0, 0.8, 1.0};
+    cairo_set_dash(cr_, dash, 4, 0);
+    cairo_set_line_width(cr_, 0.5);
+    cairo_move_to(cr_, x(from), y(from));
+    cairo_line_to(cr_, x(to), y(to));
+    cairo_stroke(cr_);
+    cairo_set_dash(cr_, nullptr, 0, 0);
+    cairo_set_line_width(cr_, 0.3);
+    const double reach = std::min(6.0, l / 3), head = std::min(1.5, reach / 3);
+    for (double t : {0.15, 0.85}) {
+      const Point_2 tip = from + t * l * d, tail = tip + reach * inward;
+      cairo_move_to(cr_, x(tail), y(tail));
+      cairo_line_to(cr_, x(tip), y(tip));
+      for (double s : {-1.0, 1.0}) {
+        const Point_2 barb = tip + head * inward + s * 0.6 * head * d;
+        cairo_move_to(cr_, x(tip), y(tip));
+        cairo_line_to(cr_, x(barb), y(barb));
+      }
+    }
+    cairo_stroke(cr_);
+  }
+
   void draw_piece(const Sheet_piece& piece, const std::array<double, 3>& colour) {
     // A light tint inside the sewing line, then the lines.
     path(piece.sewing, true);
@@ -95,13 +146,18 @@ class Sheet_painter {
     cairo_set_source_rgb(cr_, 0, 0, 0);
     cairo_set_line_width(cr_, 0.35);
     for (const auto& cut : piece.cutting) {
-      path(cut, true);
+      if (piece.on_fold) {
+        open_outline(cut, piece);
+      } else {
+        path(cut, true);
+      }
       cairo_stroke(cr_);
     }
+    if (piece.on_fold) draw_fold(piece);
     const double dash[] = {2.0, 1.2};
     cairo_set_dash(cr_, dash, 2, 0);
     cairo_set_line_width(cr_, 0.25);
-    path(piece.sewing, true);
+    path(piece.sewing, !piece.on_fold);  // on the fold, its closing edge is the fold
     cairo_stroke(cr_);
     cairo_set_dash(cr_, nullptr, 0, 0);
     // Notches: a slit from the sewing line through the allowance.

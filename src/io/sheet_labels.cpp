@@ -7,6 +7,7 @@
 #include <cmath>
 #include <memory>
 #include <numeric>
+#include <optional>
 
 namespace plushseg::io {
 
@@ -35,6 +36,22 @@ std::vector<Sheet_dart> piece_darts(const Sheet_piece& piece) {
   std::vector<Sheet_dart> darts;
   for (std::size_t r = 0; r < piece.seams.size(); ++r) {
     const Sheet_seam_side& side = piece.seams[r];
+    if (piece.on_fold && side.dart && side.line.size() >= 2 &&
+        std::find(side.partners.begin(), side.partners.end(), side.label) != side.partners.end()) {
+      // A centre dart on the fold: its other side is this one's mirror image, its fold line
+      // the fabric's fold; the tip is the end on the fold.
+      const Vector_2 along = piece.fold_to - piece.fold_from;
+      const auto off_fold = [&](const Point_2& p) {
+        const Vector_2 v = p - piece.fold_from;
+        return std::abs(along.x() * v.y() - along.y() * v.x());
+      };
+      Sheet_dart dart;
+      dart.side_a = dart.side_b = r;
+      dart.tip = off_fold(side.line.front()) < off_fold(side.line.back()) ? side.line.front() : side.line.back();
+      dart.mouth = dart.tip;
+      darts.push_back(dart);
+      continue;
+    }
     const int q = side.dart && side.line.size() >= 2 ? dart_partner(piece, r) : -1;
     if (q < static_cast<int>(r)) continue;  // each dart once
     const Sheet_seam_side& other = piece.seams[static_cast<std::size_t>(q)];
@@ -54,8 +71,8 @@ std::vector<Sheet_dart> piece_darts(const Sheet_piece& piece) {
 }
 
 std::string cut_text(const Sheet_piece& piece) {
-  if (piece.copies == 1) return "cut 1";
   std::string text = "cut " + std::to_string(piece.copies);
+  if (piece.on_fold) return text + " on fold";
   if (piece.mirrored_copy) text += piece.copies == 2 ? ", one reversed" : ", reversed as marked";
   return text;
 }
@@ -123,6 +140,24 @@ std::vector<Sheet_label> place_piece_labels(const Sheet_piece& piece, const Text
   if (grain > 0) {
     const Vector_2 d = (to - from) / grain;
     placed.push_back(make("grain", CGAL::midpoint(from, to) + 2.2 * Vector_2(-d.y(), d.x()), d, 2.2, false, -1));
+  }
+  // A piece on the fold says so along it, inside, where the name leaves room (on a narrow
+  // piece the name sits near the fold).
+  if (piece.on_fold) {
+    const double fold = std::sqrt(CGAL::squared_distance(piece.fold_from, piece.fold_to));
+    if (fold > 0) {
+      const Vector_2 d = (piece.fold_to - piece.fold_from) / fold, inward(-d.y(), d.x());
+      std::optional<Sheet_label> best;
+      for (double size : {2.8, 2.2})
+        for (double fraction : {0.5, 0.3, 0.7, 0.15, 0.85}) {
+          if (best) break;
+          Sheet_label l = make("place on fold", piece.fold_from + fraction * fold * d + (1.0 + size) * inward, d, size,
+                               true, -1);
+          if (fits(l)) best = std::move(l);
+        }
+      placed.push_back(best ? *best : make("place on fold", CGAL::midpoint(piece.fold_from, piece.fold_to) + 3.0 * inward,
+                                           d, 2.2, true, -1));
+    }
   }
   // The darts' fold lines and tips are drawn over the piece: no label may cover them either.
   std::vector<Sheet_label> obstacles;

@@ -83,6 +83,7 @@ struct Command_line {
   std::string symmetry = "auto";
   bool merge_mirror_pairs = true;
   plushseg::Mirror_pair_merge_options mirror_merge;
+  bool place_on_fold = true;
 };
 
 // CLI11's NonNegativeNumber prints the largest double in its message; say it plainly.
@@ -283,6 +284,10 @@ void add_options(CLI::App& app, Command_line& cl) {
                  "and such pieces beside it where the union passes the test and keeps its shape: a gusset "
                  "that takes in the two sides it sits between")
       ->capture_default_str();
+  app.add_option("--place-on-fold", cl.place_on_fold,
+                 "With a symmetric layout, draw each piece that straddles the centre and mirrors onto itself "
+                 "as its half, to be placed on the fold of the fabric: cut once, half the drawing")
+      ->capture_default_str();
   app.add_option("--up", cl.up,
                  "The toy's up axis in the file: grain lines follow it, pictures stand on it")
       ->check(CLI::IsMember({"x", "y", "z", "-x", "-y", "-z"}))
@@ -455,6 +460,7 @@ int run(Command_line& cl) {
     sheet_note = note.str();
   }
   sheet_options.allowance = *plushseg::tool::parse_length_mm(cl.allowance);
+  sheet_options.place_on_fold = cl.place_on_fold;
   sheet_options.notch_spacing = *plushseg::tool::parse_length_mm(cl.notch_spacing);
   const double millimetres_per_working_unit =
       sheet_options.millimetres_per_input_unit / prepared.normalization.scale;

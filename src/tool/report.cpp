@@ -378,6 +378,7 @@ Json sheet_json(const io::Pattern_sheet& sheet, const io::Sheet_options& options
     list.push_back({{"name", piece.name},
                     {"copies", piece.copies},
                     {"mirrored_copy", piece.mirrored_copy},
+                    {"on_fold", piece.on_fold},
                     {"same_as", piece.also},
                     {"faces", piece.faces},
                     {"area_mm2", piece.area},

@@ -4,7 +4,8 @@
 // sewing line, its cutting line a seam allowance outside (Clipper's polygon offset), notches
 // where the two sides of each seam meet at the same arc length, seam labels shared by the two
 // sides (A1 ↔ C3), a name and a cut count ("cut 2, one reversed" for mirror-identical
-// pieces, drawn once), and a grain-line arrow; pieces rotated to their smallest bounding box
+// pieces, drawn once; "on fold" for a symmetric piece drawn as its half), and a grain-line
+// arrow; pieces rotated to their smallest bounding box
 // and packed without overlap, with a 5 cm check square.
 #pragma once
 
@@ -26,6 +27,13 @@ struct Sheet_options {
   double sheet_width = 0;
   double page_width = 190;                  ///< printable width of a page, mm (for the above)
   Vector_3 up = Vector_3(0, 1, 0);          ///< the model's up, input coordinates (grain line)
+  /// A piece across the mirror plane (faces of both sides of make_mirror_symmetric()'s
+  /// "f:mirror_side") whose outline mirrors onto itself across the plane's line in its layout
+  /// is drawn as its half, to be placed on the fold of the fabric: cut once, half the drawing.
+  bool place_on_fold = true;
+  /// mm: how far the outline may lie from its mirror image for that (the sewing line moves
+  /// by at most this much where the half is unfolded).
+  double fold_tolerance = 0.5;
 };
 
 struct Sheet_seam_side {
@@ -38,6 +46,9 @@ struct Sheet_seam_side {
   double length = 0;          ///< mm, in the plane
   double length_3d = 0;       ///< mm, on the model
   std::vector<double> notch_arc;  ///< mm along `line` of this side's notches (its start is one; a dart: none)
+  /// On a piece placed on the fold: the side runs on across the fold, and `line` is its half
+  /// up to it (unfolded, its mirror half continues it).
+  bool to_fold = false;
 };
 
 struct Sheet_notch {
@@ -59,6 +70,13 @@ struct Sheet_piece {
   Point_2 label_at;
   Point_2 grain_from, grain_to;
   double min_x = 0, min_y = 0, max_x = 0, max_y = 0;  ///< of the cutting outline, on the sheet
+  /// Drawn as its half, placed on the fold (Sheet_options::place_on_fold): the fold runs from
+  /// `fold_from` to `fold_to` along the cutting line's edge, the sewing line's closing edge
+  /// lies on it, and neither line is drawn along it. Its sides' labels name both halves (a
+  /// side and its mirror image share one), as the copies of a piece cut more than once do; a
+  /// centre dart's side names itself.
+  bool on_fold = false;
+  Point_2 fold_from, fold_to;
 };
 
 struct Pattern_sheet {

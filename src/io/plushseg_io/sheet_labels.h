@@ -40,7 +40,8 @@ struct Sheet_dart {
   Point_2 mouth, tip;
 };
 
-/// The piece's darts, each once, in the order of their first side.
+/// The piece's darts, each once, in the order of their first side (a centre dart on the fold:
+/// its one drawn side twice, mouth at its tip).
 std::vector<Sheet_dart> piece_darts(const Sheet_piece& piece);
 
 /// Width and height (mm) of `text` at font size `size` (mm).
