@@ -579,6 +579,20 @@ TEST(MirrorHalves, APieceItsOwnMirrorImageTakesInThePairBesideIt) {
       std::size_t in_base = 0;
       for (Face_index f : p.faces) in_base += face_centroid(joined, f).z() < 1e-9;
       whole_base = whole_base || (in_base == base_faces && p.faces.size() == base_faces);
+      // A piece its own mirror image is laid out so: each face as large as its image.
+      const auto mirror = joined.property_map<Vertex_index, Vertex_index>("v:mirror_vertex").first;
+      const auto joined_side = joined.property_map<Face_index, int>("f:mirror_side").first;
+      const bool across_plane = std::any_of(p.faces.begin(), p.faces.end(), [&](Face_index f) { return joined_side[f] == 1; }) &&
+                                std::any_of(p.faces.begin(), p.faces.end(), [&](Face_index f) { return joined_side[f] == 0; });
+      for (std::size_t f = 0; across_plane && f < p.faces.size(); ++f) {
+        const Halfedge_index h = joined.halfedge(p.faces[f]);
+        const Halfedge_index across = joined.halfedge(mirror[joined.target(h)], mirror[joined.source(h)]);
+        ASSERT_NE(across, Halfedge_index());
+        const int image = view.local_face(joined.face(across));
+        ASSERT_GE(image, 0);
+        EXPECT_NEAR(flattened_area(view, p.uv, f), flattened_area(view, p.uv, static_cast<std::size_t>(image)),
+                    1e-9 * std::abs(flattened_area(view, p.uv, f)));
+      }
     }
     EXPECT_EQ(whole_base, absorb);
     // No seam inside the base once it is one piece; the plane a hard seam only where it stays one.

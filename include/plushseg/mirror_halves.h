@@ -22,6 +22,8 @@
 #include <plushseg/seam_curves.h>
 #include <plushseg/simplification.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -72,6 +74,7 @@ namespace internal {
 inline const char* mirror_side_name() { return "f:mirror_side"; }
 inline const char* mirror_input_face_name() { return "f:mirror_input_index"; }
 inline const char* mirror_input_vertex_name() { return "v:mirror_input_index"; }
+inline const char* mirror_vertex_name() { return "v:mirror_vertex"; }
 
 inline Face_index add_triangle(Surface_mesh& mesh, Vertex_index a, Vertex_index b, Vertex_index c) {
   const Face_index f = mesh.add_face(a, b, c);
@@ -105,6 +108,54 @@ inline std::vector<Edge_index> edges_as_open_path(const Surface_mesh& mesh, cons
   }
   if (path.size() != edges.size()) return {};
   return path;
+}
+
+// The layout of a piece that is its own mirror image (`mirror`: every vertex's image, as
+// mirror_kept_half() records it) made exactly symmetric: each wedge's point averaged with its
+// mirror wedge's point reflected across the line the layout mirrors about best (through the
+// mean of the pairs' midpoints, across their mean difference). Empty when a face's image is
+// not in the piece.
+template <class MirrorVertexMap>
+std::vector<Eigen::Vector2d> mirror_symmetric_layout(const Patch_view& view, const MirrorVertexMap& mirror,
+                                                     const std::vector<Eigen::Vector2d>& uv) {
+  const Surface_mesh& mesh = view.mesh();
+  const std::size_t nw = view.number_of_wedges();
+  if (uv.size() != nw) return {};
+  std::vector<int> image(nw, -1);
+  for (std::size_t f = 0; f < view.number_of_faces(); ++f) {
+    const auto& h = view.halfedges(f);
+    // The image face: across the image of one edge, the one with the image of the third vertex.
+    const Halfedge_index across = mesh.halfedge(mirror[mesh.source(h[0])], mirror[mesh.target(h[0])]);
+    if (across == Halfedge_index()) return {};
+    const Vertex_index third = mirror[mesh.target(h[1])];
+    Face_index g;
+    for (Halfedge_index k : {across, mesh.opposite(across)})
+      if (!mesh.is_border(k) && mesh.target(mesh.next(k)) == third) g = mesh.face(k);
+    const int local = g == Face_index() ? -1 : view.local_face(g);
+    if (local < 0) return {};
+    for (Halfedge_index k : h)
+      for (Halfedge_index l : view.halfedges(static_cast<std::size_t>(local)))
+        if (mesh.target(l) == mirror[mesh.target(k)]) image[static_cast<std::size_t>(view.wedge_at_target(k))] = view.wedge_at_target(l);
+  }
+  for (std::size_t w = 0; w < nw; ++w)
+    if (image[w] < 0 || image[static_cast<std::size_t>(image[w])] != static_cast<int>(w)) return {};
+  // The line: its normal along the pairs' differences (their principal direction), through
+  // the mean of their midpoints.
+  Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d middle = Eigen::Vector2d::Zero();
+  for (std::size_t w = 0; w < nw; ++w) {
+    const Eigen::Vector2d d = uv[w] - uv[static_cast<std::size_t>(image[w])];
+    scatter += d * d.transpose();
+    middle += (uv[w] + uv[static_cast<std::size_t>(image[w])]) / 2;
+  }
+  middle /= static_cast<double>(nw);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(scatter);
+  if (eigen.info() != Eigen::Success || !(eigen.eigenvalues()(1) > 0)) return {};
+  const Eigen::Vector2d normal = eigen.eigenvectors().col(1).normalized();
+  const auto reflect = [&](const Eigen::Vector2d& p) { return p - 2 * (p - middle).dot(normal) * normal; };
+  std::vector<Eigen::Vector2d> out(nw);
+  for (std::size_t w = 0; w < nw; ++w) out[w] = (uv[w] + reflect(uv[static_cast<std::size_t>(image[w])])) / 2;
+  return out;
 }
 
 // Edge-connected components of the faces.
@@ -479,7 +530,8 @@ inline Prepared_mesh make_mirror_symmetric(const Prepared_mesh& prepared, const 
 /// rebuilt mesh lies where make_mirror_symmetric()'s did either way, with the input's vertices
 /// and faces where the kept half has them (their maps carried over; "v:input_index" of the
 /// others none, their "v:input_point" mirrored, their "f:input_index" the input face under
-/// them), and "f:mirror_side" 0 on the kept half's side. Each even piece lies on that side.
+/// them), "f:mirror_side" 0 on the kept half's side, and "v:mirror_vertex" each vertex's
+/// mirror image (a vertex on the plane its own). Each even piece lies on that side.
 /// \throw Topology_error when a piece has faces on both sides or the halves do not glue.
 /// \throw Invalid_argument when the mesh lacks make_mirror_symmetric()'s maps.
 inline Mirror_half_remap mirror_kept_half(Prepared_mesh& prepared, const Mirror_plane& plane,
@@ -556,6 +608,13 @@ inline Mirror_half_remap mirror_kept_half(Prepared_mesh& prepared, const Mirror_
     if (glue.is_image(v) && input_index[v] < prepared.input_points.size())
       input_point[v] = prepared.input_points[input_index[v]];
   }
+  // Each vertex's mirror image on the rebuilt mesh (a vertex on the plane its own).
+  auto mirror_vertex = sym.add_property_map<Vertex_index, Vertex_index>(internal::mirror_vertex_name()).first;
+  for (Vertex_index v : mesh.vertices())
+    if (glue.vertex[v] != Vertex_index()) {
+      mirror_vertex[glue.vertex[v]] = glue.mirror_vertex[v];
+      mirror_vertex[glue.mirror_vertex[v]] = glue.vertex[v];
+    }
   auto input_face = sym.add_property_map<Face_index, std::size_t>("f:input_index").first;
   auto new_mirror_face = sym.add_property_map<Face_index, std::size_t>(internal::mirror_input_face_name()).first;
   auto new_side = sym.add_property_map<Face_index, int>(internal::mirror_side_name()).first;

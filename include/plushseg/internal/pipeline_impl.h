@@ -554,6 +554,7 @@ PLUSHSEG_DECL Mirror_pair_merge_result merge_mirror_pairs(Prepared_mesh& prepare
       set_seam(mesh, m.seams, m.seam_vertices, e, true);
     }
   };
+  const auto [mirror_vertex, has_mirror_vertex] = mesh.property_map<Vertex_index, Vertex_index>(internal::mirror_vertex_name());
   const auto union_layout = [&](const std::vector<Face_index>& faces, const std::vector<Edge_index>& between,
                                 const std::vector<Edge_index>& closed) {
     open_seams(between, closed);
@@ -566,6 +567,17 @@ PLUSHSEG_DECL Mirror_pair_merge_result merge_mirror_pairs(Prepared_mesh& prepare
       if (start.ok) {
         r = internal::equalised_layout(view, start.uv, options, flattened);
         r.passes = r.passes && worst_run_error(boundary_run_targets(view), r.uv) <= options.max_mismatch / 2;
+      }
+      // The union is its own mirror image: its layout made so too, where that still passes,
+      // so that its outline mirrors onto itself exactly (the sheet folds it).
+      if (r.passes && has_mirror_vertex) {
+        Developability_result mirrored;
+        mirrored.uv = internal::mirror_symmetric_layout(view, mirror_vertex, r.uv);
+        if (!mirrored.uv.empty()) {
+          measure_flattening(view, g, options.test, mirrored);
+          if (mirrored.passes && worst_run_error(boundary_run_targets(view), mirrored.uv) <= options.max_mismatch / 2)
+            r = std::move(mirrored);
+        }
       }
     }
     close_seams(between);
