@@ -609,6 +609,35 @@ TEST(MirrorHalves, APieceItsOwnMirrorImageTakesInThePairBesideIt) {
   }
 }
 
+// Seam chains of input vertices on the symmetric mesh: a vertex of the kept half is itself, one
+// of the half the image replaced the image vertex at its place (the triceratops is exactly
+// symmetric), and every chain comes with its mirror image.
+TEST(MirrorHalves, SeamChainsFindTheirVerticesAndTheirMirrorImages) {
+  const Prepared_mesh& input = triceratops();
+  const Mirror_plane plane = find_mirror_symmetry(input.mesh).plane;
+  const Prepared_mesh sym = make_mirror_symmetric(input, plane);
+  const std::vector<std::vector<std::size_t>> chains{{0, 1500}, {200, 2500}};  // data/triceratops_seams.txt
+  const std::vector<std::vector<Vertex_index>> working = working_vertex_chains(sym, chains);
+  ASSERT_EQ(working.size(), 4u);
+  const auto input_point = input_point_map(sym.mesh);
+  const auto mirror = sym.mesh.property_map<Vertex_index, Vertex_index>("v:mirror_vertex").first;
+  const double diagonal = bbox_diagonal(sym.mesh);
+  for (std::size_t c = 0; c < 2; ++c)
+    for (std::size_t k = 0; k < chains[c].size(); ++k) {
+      const Vertex_index v = working[c][k];
+      EXPECT_LT(std::sqrt(CGAL::squared_distance(input_point[v], sym.input_points[chains[c][k]])), 1e-6 * diagonal);
+      EXPECT_EQ(working[2 + c][k], mirror[v]);
+      EXPECT_LT(std::sqrt(CGAL::squared_distance(sym.mesh.point(mirror[v]), plane.reflect(sym.mesh.point(v)))),
+                1e-9 * diagonal);
+    }
+  // Some of them lie on the half the image replaced.
+  const auto input_index = input_vertex_index_map(sym.mesh);
+  std::size_t replaced = 0;
+  for (std::size_t c = 0; c < 2; ++c)
+    for (Vertex_index v : working[c]) replaced += input_index[v] == std::numeric_limits<std::size_t>::max();
+  EXPECT_GT(replaced, 0u);
+}
+
 // Edges put in order along the path they make, from one end; a loop, a branch or two paths
 // apart make none.
 TEST(MirrorHalves, EdgesAsOpenPath) {

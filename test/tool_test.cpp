@@ -172,7 +172,9 @@ TEST(Tool, AFailedRunLeavesTheOutputDirectoryAsItWas) {
 TEST(Tool, StopAfterLocalWritesTruthfulPatterns) {
   Temporary_directory dir;
   const std::string out = dir.file("tri");
-  const Tool_run r = run_tool(test::data_path("triceratops.off") + " -o " + out + " --stop-after local", dir);
+  // The input's mesh as it is (a symmetric layout cuts it along the plane; see below).
+  const Tool_run r =
+      run_tool(test::data_path("triceratops.off") + " -o " + out + " --stop-after local --symmetry off", dir);
   ASSERT_EQ(r.status, 0) << r.err;
   const auto report = nlohmann::json::parse(read_file(out + "/report.json"));
   EXPECT_EQ(report["local_seams"]["tester"], "arap");
@@ -811,6 +813,24 @@ TEST(Tool, MakesTheLayoutOfASymmetricToySymmetric) {
   EXPECT_FALSE(x["layout_made_symmetric"].get<bool>());  // only for the whole pipeline
 
   EXPECT_EQ(run_tool(test::data_path("triceratops.off") + " -o " + dir.file("w") + " --symmetry w", dir).status, 2);
+}
+
+// Seam chains of input vertices and the local seams' pieces get a symmetric layout too: the
+// chains with their mirror images, as hard seams.
+TEST(Tool, SeamChainsAndLocalSeamsGetASymmetricLayout) {
+  Temporary_directory dir;
+  for (const std::string extra : {" --seams " + test::data_path("triceratops_seams.txt"), std::string(" --stop-after local")}) {
+    const std::string out = dir.file(extra.find("seams") != std::string::npos ? "chains" : "local");
+    const Tool_run r = run_tool(test::data_path("triceratops.off") + " -o " + out + " --size 30cm -q" + extra, dir);
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto report = nlohmann::json::parse(read_file(out + "/report.json"));
+    ASSERT_TRUE(report["symmetry"]["layout_made_symmetric"].get<bool>()) << extra;
+    EXPECT_GT(report["symmetry"]["layout"]["mirrored_area_fraction"].get<double>(), 0.99) << extra;
+    EXPECT_LE(report["pieces"]["worst_delta"].get<double>(), 0.05);
+    EXPECT_EQ(report["pieces"]["flipped_faces"].get<std::size_t>(), 0u);
+    if (extra.find("seams") != std::string::npos)
+      EXPECT_GT(report["structural_seams"]["chain_seam_edges"].get<std::size_t>(), 0u);
+  }
 }
 
 // The torus' pieces across its mirror plane that mirror onto themselves are drawn as halves on

@@ -329,7 +329,8 @@ Mirror_glue glue_mirror_image(const Surface_mesh& mesh, const std::vector<Face_i
 /// and their input point mirrored; every face keeps "f:input_index" (a mirrored face: the input
 /// face nearest its centre) and gets "f:mirror_side" (int: 0 kept, 1 mirrored),
 /// "f:mirror_input_index" and "v:mirror_input_index" (the input face and vertex at its mirror
-/// image, where there is one), and "f:input_label" (the input's label times two plus the side: the plane is a label boundary,
+/// image, where there is one), "v:mirror_vertex" (each vertex's mirror image, a vertex on the
+/// plane its own), and "f:input_label" (the input's label times two plus the side: the plane is a label boundary,
 /// which Structural_seam_options::label_seams makes a hard seam).
 /// \throw Topology_error when the halves do not glue into a manifold mesh (a face lying in the
 ///        plane, a half that touches the plane at a single vertex) or would not have as many
@@ -518,6 +519,10 @@ inline Prepared_mesh make_mirror_symmetric(const Prepared_mesh& prepared, const 
                              : image == v   ? glued_input_index[v]
                                             : std::numeric_limits<std::size_t>::max();
   }
+  // Each vertex's mirror image (a vertex on the plane its own).
+  auto mirror_vertex = sym.add_property_map<Vertex_index, Vertex_index>(internal::mirror_vertex_name()).first;
+  for (Vertex_index v : sym.vertices()) mirror_vertex[v] = glue.is_image(v) ? glue.vertex[glue.source_vertex[v]]
+                                                                            : glue.mirror_vertex[glue.source_vertex[v]];
   out.mesh = std::move(sym);
   if (report) *report = counts;
   return out;

@@ -106,7 +106,9 @@ class Stage_timer {
 }  // namespace internal
 
 /// Working vertices for chains of input vertex indices ("v:input_index"); a split
-/// non-manifold vertex resolves to its first copy.
+/// non-manifold vertex resolves to its first copy. On make_mirror_symmetric()'s mesh (with its
+/// "v:mirror_vertex"), a vertex of the half the mirror image replaced is the vertex nearest
+/// its input point, and each chain is followed by its mirror image (after all the chains).
 /// \throw Input_error if an index is out of range or its vertex was removed during repair.
 PLUSHSEG_DECL std::vector<std::vector<Vertex_index>> working_vertex_chains(
     const Prepared_mesh& prepared, const std::vector<std::vector<std::size_t>>& chains);

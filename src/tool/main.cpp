@@ -429,10 +429,8 @@ int run(Command_line& cl) {
   std::string symmetry_note;
   if (symmetry && !symmetry->symmetric) {
     symmetry_note = "the surface is not symmetric enough: residual over max_residual";
-  } else if (symmetry && cl.stop_after != "removal") {
-    symmetry_note = "made symmetric only for the whole pipeline (--stop-after removal)";
-  } else if (symmetry && !cl.seams_file.empty()) {
-    symmetry_note = "not with --seams: its chains of input vertices lie partly on the half the mirror image replaces";
+  } else if (symmetry && cl.stop_after == "seams") {
+    symmetry_note = "made symmetric only with pieces (--stop-after local or removal)";
   } else if (symmetry) {
     const auto halves_start = clock::now();
     try {
@@ -611,7 +609,7 @@ int run(Command_line& cl) {
       const auto mirror_start = clock::now();
       const plushseg::Mirror_half_remap remap = plushseg::mirror_kept_half(prepared, symmetry->plane, pieces);
       layout_side = remap.layout_side;
-      if (cl.merge_mirror_pairs)
+      if (cl.merge_mirror_pairs && removal)  // local seams' pieces stay as that stage left them
         merged_mirror_pairs = plushseg::merge_mirror_pairs(prepared, pieces, merging, final_options, cl.mirror_merge);
       std::vector<bool> carried(mesh.number_of_edges(), false);
       for (std::size_t e = 0; e < initial_seams.size() && e < remap.edge.size(); ++e)

@@ -18,7 +18,22 @@ PLUSHSEG_DECL std::vector<std::vector<Vertex_index>> working_vertex_chains(
   const auto input = input_vertex_index_map(mesh);
   std::vector<Vertex_index> working(prepared.report.input_vertices, Surface_mesh::null_vertex());
   for (Vertex_index v : mesh.vertices())
-    if (working[input[v]] == Surface_mesh::null_vertex()) working[input[v]] = v;
+    if (input[v] < working.size() && working[input[v]] == Surface_mesh::null_vertex()) working[input[v]] = v;
+  // A symmetric mesh (make_mirror_symmetric()) has the input's vertices on one half only: a
+  // chain vertex of the other half is the vertex nearest its input point, and every chain
+  // has its mirror image too.
+  const auto [mirror, symmetric] = mesh.property_map<Vertex_index, Vertex_index>(internal::mirror_vertex_name());
+  const auto input_point = input_point_map(mesh);
+  const auto nearest = [&](std::size_t i) {
+    Vertex_index best;
+    double closest = std::numeric_limits<double>::infinity();
+    for (Vertex_index v : mesh.vertices())
+      if (const double d = CGAL::squared_distance(input_point[v], prepared.input_points[i]); d < closest) {
+        closest = d;
+        best = v;
+      }
+    return best;
+  };
   std::vector<std::vector<Vertex_index>> result;
   for (const auto& chain : chains) {
     auto& out = result.emplace_back();
@@ -26,10 +41,20 @@ PLUSHSEG_DECL std::vector<std::vector<Vertex_index>> working_vertex_chains(
       if (i >= working.size())
         throw Input_error("seam chain vertex " + std::to_string(i) + " is out of range (the mesh has " +
                           std::to_string(working.size()) + " vertices)");
+      if (working[i] == Surface_mesh::null_vertex() && symmetric && i < prepared.input_points.size())
+        working[i] = nearest(i);
       if (working[i] == Surface_mesh::null_vertex())
         throw Input_error("seam chain vertex " + std::to_string(i) +
                           " was removed while repairing the mesh");
       out.push_back(working[i]);
+    }
+  }
+  if (symmetric) {
+    const std::size_t given = result.size();
+    for (std::size_t c = 0; c < given; ++c) {
+      std::vector<Vertex_index> image;
+      for (Vertex_index v : result[c]) image.push_back(mirror[v] != Vertex_index() ? mirror[v] : v);
+      if (image != result[c]) result.push_back(std::move(image));
     }
   }
   return result;
