@@ -209,8 +209,18 @@ void draw_outlines(cairo_t* cr, const Pattern_sheet& sheet, double x0, double y0
     cairo_set_source_rgb(cr, 0.12, 0.1, 0.1);
     cairo_set_line_width(cr, 1.0);
     cairo_stroke(cr);
+    if (piece.on_fold && piece.sewing.size() >= 2) {  // the fold: dashed, as on the sheet
+      const double dash[] = {4.0, 2.0};
+      cairo_set_dash(cr, dash, 2, 0);
+      cairo_set_line_width(cr, 2.0);
+      cairo_move_to(cr, ox + s * piece.sewing.back().x(), oy + s * (sheet.height - piece.sewing.back().y()));
+      cairo_line_to(cr, ox + s * piece.sewing.front().x(), oy + s * (sheet.height - piece.sewing.front().y()));
+      cairo_stroke(cr);
+      cairo_set_dash(cr, nullptr, 0, 0);
+    }
     const double font = std::clamp(s * std::min(piece.max_x - piece.min_x, piece.max_y - piece.min_y) / 3, 7.0, 14.0);
-    caption(cr, piece.name + (piece.copies > 1 ? " \u00d7" + std::to_string(piece.copies) : ""),
+    caption(cr, piece.name + (piece.copies > 1 ? " \u00d7" + std::to_string(piece.copies) : "") +
+                    (piece.on_fold ? " (fold)" : ""),
             ox + s * piece.label_at.x(), oy + s * (sheet.height - piece.label_at.y()) + font / 3, font);
   }
 }
