@@ -579,7 +579,10 @@ PLUSHSEG_DECL Mirror_pair_merge_result merge_mirror_pairs(Prepared_mesh& prepare
       set_seam(mesh, m.seams, m.seam_vertices, e, true);
     }
   };
-  const auto [mirror_vertex, has_mirror_vertex] = mesh.property_map<Vertex_index, Vertex_index>(internal::mirror_vertex_name());
+  // (Not a structured binding: a lambda may not capture one in C++17.)
+  const auto found_mirror_vertex = mesh.property_map<Vertex_index, Vertex_index>(internal::mirror_vertex_name());
+  const auto mirror_vertex = found_mirror_vertex.first;
+  const bool has_mirror_vertex = found_mirror_vertex.second;
   const auto union_layout = [&](const std::vector<Face_index>& faces, const std::vector<Edge_index>& between,
                                 const std::vector<Edge_index>& closed) {
     open_seams(between, closed);
