@@ -404,6 +404,17 @@ Surface_mesh cone(int rings, int segments) {
   return mesh;
 }
 
+// The pieces labelled 0 … count − 1 (pieces_of()), the kept half's carried across with their
+// images (mirror_kept_half(), the kept half's layout).
+std::vector<Flattened_patch> kept_half_pieces(Prepared_mesh& prepared, const Mirror_plane& plane,
+                                              const std::vector<std::size_t>& label, std::size_t count) {
+  std::vector<Flattened_patch> pieces = pieces_of(prepared.mesh, label, count);
+  Mirror_half_options same_half;
+  same_half.layout_from_fewer_pieces = false;
+  mirror_kept_half(prepared, plane, pieces, same_half);
+  return pieces;
+}
+
 }  // namespace
 
 // The pieces of the kept half, each followed by its image with its layout reflected: as large
@@ -498,10 +509,7 @@ TEST(MirrorHalves, MirrorPairsJoinWithACentreDartWhereTheyMustOnly) {
   std::vector<std::size_t> label(mesh.number_of_faces());
   for (Face_index f : mesh.faces())
     label[f] = 2 * static_cast<std::size_t>(side[f]) + (face_centroid(mesh, f).z() > 1e-9 ? 0 : 1);
-  std::vector<Flattened_patch> pieces = pieces_of(mesh, label, 4);
-  Mirror_half_options same_half;
-  same_half.layout_from_fewer_pieces = false;
-  mirror_kept_half(prepared, plane, pieces, same_half);
+  std::vector<Flattened_patch> pieces = kept_half_pieces(prepared, plane, label, 4);
   ASSERT_EQ(pieces.size(), 4u);
   Developable_patch_options test;
   test.local.test.threshold = 0.05;
@@ -552,10 +560,7 @@ TEST(MirrorHalves, APieceItsOwnMirrorImageTakesInThePairBesideIt) {
       label[f] = 3 * static_cast<std::size_t>(side[f]) + part;
       base_faces += part != 0;
     }
-    std::vector<Flattened_patch> pieces = pieces_of(mesh, label, 6);
-    Mirror_half_options same_half;
-    same_half.layout_from_fewer_pieces = false;
-    mirror_kept_half(prepared, plane, pieces, same_half);
+    std::vector<Flattened_patch> pieces = kept_half_pieces(prepared, plane, label, 6);
     ASSERT_EQ(pieces.size(), 6u);
     Developable_patch_options test;
     test.local.test.threshold = 0.05;

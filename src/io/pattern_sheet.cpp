@@ -265,7 +265,6 @@ std::vector<std::pair<double, double>> pack(const std::vector<std::pair<double, 
   return at;
 }
 
-
 // Puts the grain line through the piece's label point, along `down`, short enough to stay
 // inside the sewing line (a branchy piece's interior point is near some outline): a grain
 // line is only a direction.
