@@ -681,3 +681,134 @@ TEST(MirrorHalves, KeepsEveryPartOfTheToyOrRefuses) {
     EXPECT_THROW(make_mirror_symmetric(prepared, plane, options), Topology_error) << larger;
   }
 }
+
+namespace {
+
+// The cone's base on the symmetric mesh, cut off its side: the faces, and its layout as it
+// lies (z = 0: the layout is the base itself, exactly symmetric about x = 0).
+struct Flat_base {
+  Prepared_mesh prepared;
+  std::vector<Face_index> faces;
+};
+
+Flat_base flat_base(const Mirror_plane& plane) {
+  Flat_base base{make_mirror_symmetric(prepare_mesh(test::soup_of(cone(8, 32)), Preparation_options{false}), plane), {}};
+  Surface_mesh& mesh = base.prepared.mesh;
+  const internal::Seam_maps m(mesh);
+  for (Face_index f : mesh.faces())
+    if (face_centroid(mesh, f).z() < 1e-9) base.faces.push_back(f);
+  for (Edge_index e : mesh.edges())
+    if ((face_centroid(mesh, mesh.face(mesh.halfedge(e, 0))).z() < 1e-9) !=
+        (face_centroid(mesh, mesh.face(mesh.halfedge(e, 1))).z() < 1e-9))
+      set_seam(mesh, m.seams, m.seam_vertices, e, true);
+  return base;
+}
+
+}  // namespace
+
+// A flat disc across the plane folds along its diameter; a centre dart up the diameter leaves
+// the fold shorter, and one that leaves less than min_fold_share of it is no fold; a layout
+// that does not mirror exactly does not fold.
+TEST(MirrorHalves, AFoldIsStraightAndLongEnough) {
+  Mirror_plane plane;
+  plane.normal = Vector_3(1, 0, 0);
+  for (double dart_end : {-2.0, 0.0, 0.6}) {  // y where a dart from the rim at y = −1 ends (none)
+    Flat_base base = flat_base(plane);
+    Surface_mesh& mesh = base.prepared.mesh;
+    const internal::Seam_maps m(mesh);
+    for (Edge_index e : mesh.edges()) {
+      const Point_3 p = mesh.point(mesh.vertex(e, 0)), q = mesh.point(mesh.vertex(e, 1));
+      if (std::abs(p.x()) < 1e-12 && std::abs(q.x()) < 1e-12 && p.z() < 1e-9 && q.z() < 1e-9 &&
+          std::max(p.y(), q.y()) <= dart_end + 1e-9)
+        set_seam(mesh, m.seams, m.seam_vertices, e, true);
+    }
+    const Patch_view view(mesh, m.seams, m.seam_vertices, base.faces);
+    ASSERT_TRUE(view.is_disc());
+    std::vector<Eigen::Vector2d> uv;
+    for (std::size_t w = 0; w < view.number_of_wedges(); ++w)
+      uv.emplace_back(mesh.point(view.vertex(w)).x(), mesh.point(view.vertex(w)).y());
+    const auto mirror = mesh.property_map<Vertex_index, Vertex_index>("v:mirror_vertex").first;
+    const auto side = mesh.property_map<Face_index, int>("f:mirror_side").first;
+    // The fold: the whole diameter (2), from the dart's end up (1, or 0.5 from the ring at
+    // y = 0.5): a share of 1, ½ or ¼.
+    EXPECT_TRUE(internal::foldable_layout(view, mirror, side, uv, 0.1)) << dart_end;
+    EXPECT_EQ(internal::foldable_layout(view, mirror, side, uv, 0.3), dart_end < 0.5) << dart_end;
+    EXPECT_EQ(internal::foldable_layout(view, mirror, side, uv, 0.8), dart_end < -1) << dart_end;
+    if (dart_end > -1) continue;
+    // One point off its mirror image's: no fold.
+    std::vector<Eigen::Vector2d> moved = uv;
+    for (std::size_t w = 0; w < moved.size(); ++w)
+      if (std::abs(moved[w].x()) > 0.3) {
+        moved[w].x() += 0.01;
+        break;
+      }
+    EXPECT_FALSE(internal::foldable_layout(view, mirror, side, moved, 0.3));
+    // The far end of each half turned across the line (the layout still mirrors exactly, but
+    // the halves overlap): no fold.
+    std::vector<Eigen::Vector2d> crossed = uv;
+    for (Eigen::Vector2d& q : crossed)
+      if (q.y() > 0.5) q.x() = -q.x();
+    EXPECT_TRUE(internal::foldable_layout(view, mirror, side, uv, 0.3));
+    EXPECT_FALSE(internal::foldable_layout(view, mirror, side, crossed, 0.3));
+  }
+}
+
+// The cone's side and base each joined across the plane (MirrorPairsJoinWithACentreDart…), then
+// told that no fold is long enough: both are cut in two along the plane again, each into a
+// mirror pair whose halves lie flat as mirror images, the plane a hard seam. Told not to,
+// they stay whole.
+TEST(MirrorHalves, APieceThatCannotBeFoldedIsCutInTwoAlongThePlane) {
+  for (bool split : {true, false}) {
+    Mirror_plane plane;
+    plane.normal = Vector_3(1, 0, 0);
+    Prepared_mesh prepared = make_mirror_symmetric(prepare_mesh(test::soup_of(cone(8, 32)), Preparation_options{false}), plane);
+    Surface_mesh& mesh = prepared.mesh;
+    const auto side = mesh.property_map<Face_index, int>("f:mirror_side").first;
+    std::vector<std::size_t> label(mesh.number_of_faces());
+    for (Face_index f : mesh.faces())
+      label[f] = 2 * static_cast<std::size_t>(side[f]) + (face_centroid(mesh, f).z() > 1e-9 ? 0 : 1);
+    std::vector<Flattened_patch> pieces = kept_half_pieces(prepared, plane, label, 4);
+    Developable_patch_options test;
+    test.local.test.threshold = 0.05;
+    Mirror_pair_merge_options merge;
+    merge.min_fold_share = 1.5;
+    merge.split_unfoldable = split;
+    const Mirror_pair_merge_result merged = merge_mirror_pairs(prepared, pieces, test, {}, merge);
+    EXPECT_EQ(merged.merged, 2u);
+    EXPECT_EQ(merged.split, split ? 2u : 0u);
+    ASSERT_EQ(pieces.size(), split ? 4u : 2u);
+    if (!split) continue;
+    const Surface_mesh& joined = prepared.mesh;
+    const auto seams = joined.property_map<Edge_index, bool>("e:seam").first;
+    const auto seam_vertices = joined.property_map<Vertex_index, bool>("v:seam").first;
+    const auto hard = joined.property_map<Edge_index, bool>("e:hard_seam").first;
+    const auto joined_side = joined.property_map<Face_index, int>("f:mirror_side").first;
+    for (std::size_t k = 0; k < pieces.size(); ++k) {
+      const Flattened_patch& p = pieces[k];
+      for (Face_index f : p.faces) EXPECT_EQ(joined_side[f], static_cast<int>(k % 2)) << k;
+      const Patch_view view(joined, seams, seam_vertices, p.faces);
+      EXPECT_TRUE(view.is_disc()) << k;
+      EXPECT_LE(p.delta, 0.05) << k;
+      EXPECT_EQ(p.flipped_faces, 0u) << k;
+    }
+    // Each pair: as many faces, laid out as large.
+    for (std::size_t k = 0; k < pieces.size(); k += 2) {
+      ASSERT_EQ(pieces[k].faces.size(), pieces[k + 1].faces.size());
+      double area[2] = {0, 0};
+      for (std::size_t i : {k, k + 1}) {
+        const Patch_view view(joined, seams, seam_vertices, pieces[i].faces);
+        for (std::size_t f = 0; f < view.number_of_faces(); ++f) area[i - k] += flattened_area(view, pieces[i].uv, f);
+      }
+      EXPECT_GT(area[0], 0);
+      EXPECT_NEAR(area[0], area[1], 1e-9 * area[0]);
+    }
+    // Every edge between the halves a hard seam.
+    for (Edge_index e : joined.edges()) {
+      const Halfedge_index h = joined.halfedge(e);
+      if (joined.is_border(h) || joined.is_border(joined.opposite(h))) continue;
+      if (joined_side[joined.face(h)] == joined_side[joined.face(joined.opposite(h))]) continue;
+      EXPECT_TRUE(seams[e]);
+      EXPECT_TRUE(hard[e]);
+    }
+  }
+}

@@ -110,6 +110,20 @@ inline std::vector<Edge_index> edges_as_open_path(const Surface_mesh& mesh, cons
   return path;
 }
 
+// The face whose vertices are the images of f's (`mirror`: every vertex's image); null when
+// there is none.
+template <class MirrorVertexMap>
+Face_index mirror_image_face(const Surface_mesh& mesh, const MirrorVertexMap& mirror, Face_index f) {
+  const Halfedge_index h = mesh.halfedge(f);
+  // Across the image of one edge, the face with the image of the third vertex.
+  const Halfedge_index across = mesh.halfedge(mirror[mesh.source(h)], mirror[mesh.target(h)]);
+  if (across == Halfedge_index()) return Face_index();
+  const Vertex_index third = mirror[mesh.target(mesh.next(h))];
+  for (Halfedge_index k : {across, mesh.opposite(across)})
+    if (!mesh.is_border(k) && mesh.target(mesh.next(k)) == third) return mesh.face(k);
+  return Face_index();
+}
+
 // The layout of a piece that is its own mirror image (`mirror`: every vertex's image, as
 // mirror_kept_half() records it) made exactly symmetric: each wedge's point averaged with its
 // mirror wedge's point reflected across the line the layout mirrors about best (through the
@@ -124,13 +138,7 @@ std::vector<Eigen::Vector2d> mirror_symmetric_layout(const Patch_view& view, con
   std::vector<int> image(nw, -1);
   for (std::size_t f = 0; f < view.number_of_faces(); ++f) {
     const auto& h = view.halfedges(f);
-    // The image face: across the image of one edge, the one with the image of the third vertex.
-    const Halfedge_index across = mesh.halfedge(mirror[mesh.source(h[0])], mirror[mesh.target(h[0])]);
-    if (across == Halfedge_index()) return {};
-    const Vertex_index third = mirror[mesh.target(h[1])];
-    Face_index g;
-    for (Halfedge_index k : {across, mesh.opposite(across)})
-      if (!mesh.is_border(k) && mesh.target(mesh.next(k)) == third) g = mesh.face(k);
+    const Face_index g = mirror_image_face(mesh, mirror, mesh.face(h[0]));
     const int local = g == Face_index() ? -1 : view.local_face(g);
     if (local < 0) return {};
     for (Halfedge_index k : h)
@@ -156,6 +164,70 @@ std::vector<Eigen::Vector2d> mirror_symmetric_layout(const Patch_view& view, con
   std::vector<Eigen::Vector2d> out(nw);
   for (std::size_t w = 0; w < nw; ++w) out[w] = (uv[w] + reflect(uv[static_cast<std::size_t>(image[w])])) / 2;
   return out;
+}
+
+// Whether a piece that is its own mirror image (`mirror`: every vertex's image; `side`: each
+// face's half, 0 or 1) can be cut on the fold as its layout `uv` lies: the layout mirrors onto
+// itself exactly, across the line its plane edges (the fold) lie on; the half of side 0 lies
+// on one side of that line (a band round a body would fold onto itself); and the fold is at
+// least `min_fold_share` of the piece's extent along it (a deep centre dart leaves a stub).
+template <class MirrorVertexMap, class SideMap>
+bool foldable_layout(const Patch_view& view, const MirrorVertexMap& mirror, const SideMap& side,
+                     const std::vector<Eigen::Vector2d>& uv, double min_fold_share) {
+  const Surface_mesh& mesh = view.mesh();
+  const std::vector<Eigen::Vector2d> symmetric = mirror_symmetric_layout(view, mirror, uv);
+  if (symmetric.empty() || uv.empty()) return false;
+  Eigen::Vector2d low = uv.front(), high = uv.front();
+  for (const Eigen::Vector2d& q : uv) {
+    low = low.cwiseMin(q);
+    high = high.cwiseMax(q);
+  }
+  const double tolerance = 1e-6 * (high - low).norm();
+  for (std::size_t w = 0; w < uv.size(); ++w)
+    if ((symmetric[w] - uv[w]).norm() > tolerance) return false;
+  // The fold: the wedges at the ends of the plane edges inside the piece.
+  std::vector<int> fold;
+  for (const Patch_view::Interior_edge& e : view.interior_edges())
+    if (side[mesh.face(view.halfedges(static_cast<std::size_t>(e.face_a)).front())] !=
+        side[mesh.face(view.halfedges(static_cast<std::size_t>(e.face_b)).front())])
+      fold.insert(fold.end(), {e.wedge_a, e.wedge_b});
+  if (fold.size() < 2) return false;
+  Eigen::Vector2d at = Eigen::Vector2d::Zero();
+  for (int w : fold) at += uv[static_cast<std::size_t>(w)];
+  at /= static_cast<double>(fold.size());
+  Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
+  for (int w : fold) {
+    const Eigen::Vector2d d = uv[static_cast<std::size_t>(w)] - at;
+    scatter += d * d.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(scatter);
+  if (eigen.info() != Eigen::Success) return false;
+  const Eigen::Vector2d along = eigen.eigenvectors().col(1).normalized();
+  const Eigen::Vector2d normal(-along.y(), along.x());
+  double fold_low = std::numeric_limits<double>::infinity(), fold_high = -fold_low;
+  for (int w : fold) {
+    const double t = (uv[static_cast<std::size_t>(w)] - at).dot(along);
+    fold_low = std::min(fold_low, t);
+    fold_high = std::max(fold_high, t);
+  }
+  // Each half's signed distances from the line: one half on each side.
+  double piece_low = std::numeric_limits<double>::infinity(), piece_high = -piece_low;
+  std::array<double, 2> nearest{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+  std::array<double, 2> farthest{-std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+  for (std::size_t f = 0; f < view.number_of_faces(); ++f) {
+    const int half = side[mesh.face(view.halfedges(f).front())] == 0 ? 0 : 1;
+    for (int w : view.wedges(f)) {
+      const Eigen::Vector2d q = uv[static_cast<std::size_t>(w)] - at;
+      const double t = q.dot(along), d = q.dot(normal);
+      piece_low = std::min(piece_low, t);
+      piece_high = std::max(piece_high, t);
+      nearest[half] = std::min(nearest[half], d);
+      farthest[half] = std::max(farthest[half], d);
+    }
+  }
+  const bool apart = (nearest[0] >= -tolerance && farthest[1] <= tolerance) ||
+                     (farthest[0] <= tolerance && nearest[1] >= -tolerance);
+  return apart && fold_high - fold_low >= min_fold_share * (piece_high - piece_low);
 }
 
 // Edge-connected components of the faces.

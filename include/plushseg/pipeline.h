@@ -295,12 +295,23 @@ struct Mirror_pair_merge_options {
   /// (pieces, before → after): triceratops 63 → 59, bear 55 → 51, cow 51 → 49, spot 49 → 44,
   /// scorpion 103 → 101, fish 20 → 18; the others unchanged (docs/measurements.md).
   bool absorb_into_symmetric_pieces = true;
+  /// Last: each piece its own mirror image that cannot be cut on the fold (its layout does not
+  /// mirror exactly, one half folds over the other, or a deep centre dart leaves a fold shorter
+  /// than min_fold_share of the piece along it) is cut in two along the plane, as a pattern
+  /// maker adds a centre seam: a mirror pair, drawn once and cut twice, instead of a whole
+  /// piece drawn in full. Each half keeps its part of the piece's layout (the other half its
+  /// mirror image), where that passes the test.
+  bool split_unfoldable = true;
+  /// The shortest fold worth laying on the fabric's fold, as a share of the piece's extent
+  /// along it (the sheet refuses shorter folds too).
+  double min_fold_share = 0.3;
 };
 
 struct Mirror_pair_merge_result {
   std::size_t merged = 0;  ///< pairs joined into one piece
   std::size_t darted = 0;  ///< of those, the ones joined with a centre dart
   std::size_t absorbed = 0;  ///< unions with a piece its own mirror image (Mirror_pair_merge_options)
+  std::size_t split = 0;     ///< pieces their own mirror image cut in two, as they could not be folded
 };
 
 /// After mirror_kept_half(): each piece and its mirror image that meet along the mirror plane
@@ -314,8 +325,10 @@ struct Mirror_pair_merge_result {
 /// pieces beside it, the smallest first, where the union passes the same way (one piece, its
 /// own mirror image, so one test covers both sides) and keeps its shape (Compact_shape, as
 /// seam removal judges merges: well shaped, or no worse than the larger part; scraps of up to
-/// `options.small_piece_faces` faces not judged); hard seams off the plane stay. Pieces keep
-/// their order, a union in its first piece's place. Updates "e:seam", "v:seam", "e:hard_seam"
+/// `options.small_piece_faces` faces not judged); hard seams off the plane stay. Last, a piece
+/// its own mirror image that cannot be cut on the fold is cut in two along the plane
+/// (Mirror_pair_merge_options::split_unfoldable). Pieces keep their order, a union in its first
+/// piece's place. Updates "e:seam", "v:seam", "e:hard_seam"
 /// and "f:patch".
 PLUSHSEG_DECL Mirror_pair_merge_result merge_mirror_pairs(Prepared_mesh& prepared, std::vector<Flattened_patch>& pieces,
                                                           const Developable_patch_options& patch_options,

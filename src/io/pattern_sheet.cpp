@@ -343,7 +343,7 @@ std::vector<std::pair<std::vector<Point_2>, double>> drawn_parts(const std::vect
 // crosses it twice. The sides on the other half go, their labels aliased to their mirror
 // images' (with their partners); sides across the fold keep their half. False, and the piece
 // unchanged, where it cannot be folded.
-bool fold_piece(Sheet_piece& piece, const Fold_candidate& candidate, double tolerance,
+bool fold_piece(Sheet_piece& piece, const Fold_candidate& candidate, double tolerance, double min_fold_share,
                 std::map<std::string, std::string>& alias) {
   if (candidate.on_plane.size() < 2) return false;
   // The line: the principal axis of the plane points.
@@ -403,7 +403,7 @@ bool fold_piece(Sheet_piece& piece, const Fold_candidate& candidate, double tole
     low = std::min(low, (q - fold.at) * along);
     high = std::max(high, (q - fold.at) * along);
   }
-  if (longest < 0.3 * (high - low)) return false;
+  if (longest < min_fold_share * (high - low)) return false;
   const double whole_area = polygon_area(piece.sewing), half_area = polygon_area(half);
   if (!(std::abs(2 * half_area - whole_area) <= 0.05 * whole_area)) return false;
   // The sides: kept, halved at the fold, or gone to their mirror images.
@@ -698,7 +698,7 @@ Pattern_sheet make_pattern_sheet(const Prepared_mesh& prepared,
   }
   // Symmetric pieces across the plane drawn as their halves, on the fold.
   for (std::size_t k = 0; k < all.size(); ++k)
-    if (same_as[k] < 0) fold_piece(all[k], fold_candidates[k], options.fold_tolerance, alias);
+    if (same_as[k] < 0) fold_piece(all[k], fold_candidates[k], options.fold_tolerance, options.min_fold_share, alias);
   for (Sheet_piece& piece : all)
     for (auto& side : piece.seams) {
       for (std::string& partner : side.partners)

@@ -284,6 +284,11 @@ void add_options(CLI::App& app, Command_line& cl) {
                  "and such pieces beside it where the union passes the test and keeps its shape: a gusset "
                  "that takes in the two sides it sits between")
       ->capture_default_str();
+  app.add_option("--split-unfoldable", cl.mirror_merge.split_unfoldable,
+                 "With --merge-mirror-pairs, cut each piece that is its own mirror image but cannot be cut on "
+                 "the fold (one half folds over the other, or a deep centre dart leaves a short fold) in two "
+                 "along the centre: a mirror pair, drawn once and cut twice")
+      ->capture_default_str();
   app.add_option("--place-on-fold", cl.place_on_fold,
                  "With a symmetric layout, draw each piece that straddles the centre and mirrors onto itself "
                  "as its half, to be placed on the fold of the fabric: cut once, half the drawing")
@@ -459,6 +464,7 @@ int run(Command_line& cl) {
   }
   sheet_options.allowance = *plushseg::tool::parse_length_mm(cl.allowance);
   sheet_options.place_on_fold = cl.place_on_fold;
+  sheet_options.min_fold_share = cl.mirror_merge.min_fold_share;
   sheet_options.notch_spacing = *plushseg::tool::parse_length_mm(cl.notch_spacing);
   const double millimetres_per_working_unit =
       sheet_options.millimetres_per_input_unit / prepared.normalization.scale;

@@ -339,7 +339,8 @@ Json symmetry_json(const std::string& mode, const Mirror_symmetry& symmetry, con
                    {"layout_from", layout_side == 0 ? "kept half" : "mirrored half"},
                    {"merged_mirror_pairs", merged_pairs.merged},
                    {"merged_with_centre_dart", merged_pairs.darted},
-                   {"absorbed_into_symmetric_pieces", merged_pairs.absorbed}};
+                   {"absorbed_into_symmetric_pieces", merged_pairs.absorbed},
+                   {"split_unfoldable_pieces", merged_pairs.split}};
   if (!note.empty()) j["note"] = note;
   if (layout)
     j["layout"] = {{"mirrored_area_fraction", layout->mirrored_area_fraction},

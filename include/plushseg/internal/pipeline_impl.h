@@ -701,6 +701,93 @@ PLUSHSEG_DECL Mirror_pair_merge_result merge_mirror_pairs(Prepared_mesh& prepare
       }
     }
   };
+  // Each piece its own mirror image that cannot be cut on the fold cut in two along the plane,
+  // the plane edges inside it hard seams again: half 0 keeps its part of the layout where that
+  // passes (the piece's δ holds for each half of a symmetric layout, but a half's seam sides
+  // may end at a new junction), half 1 is its mirror image.
+  const auto split_unfoldable_pieces = [&] {
+    std::vector<Face_index> image_face(mesh.number_of_faces());
+    std::vector<Vertex_index> image_vertex(mesh.number_of_vertices());
+    for (Face_index f : mesh.faces()) image_face[f] = internal::mirror_image_face(mesh, mirror_vertex, f);
+    for (Vertex_index v : mesh.vertices()) image_vertex[v] = mirror_vertex[v];
+    for (std::size_t s = 0; s + 1 < pieces.size(); s += 2) {
+      if (gone[s] || !whole[s] || !gone[s + 1]) continue;
+      const Flattened_patch& piece = pieces[s];
+      if (internal::foldable_layout(Patch_view(mesh, m.seams, m.seam_vertices, piece.faces), mirror_vertex, side,
+                                    piece.uv, merge.min_fold_share))
+        continue;
+      std::map<Face_index, std::size_t> local;
+      for (std::size_t i = 0; i < piece.faces.size(); ++i) local[piece.faces[i]] = i;
+      std::array<std::vector<Face_index>, 2> halves;
+      for (Face_index f : piece.faces) halves[side[f] == 0 ? 0 : 1].push_back(f);
+      std::vector<Edge_index> plane;
+      for (Face_index f : halves[0])
+        for (Halfedge_index h : CGAL::halfedges_around_face(mesh.halfedge(f), mesh)) {
+          const Halfedge_index o = mesh.opposite(h);
+          // (Not a centre dart's edges: they are seams already, and stay.)
+          if (!mesh.is_border(o) && piece_of[mesh.face(o)] == s && side[mesh.face(o)] != 0 && !m.seams[mesh.edge(h)])
+            plane.push_back(mesh.edge(h));
+        }
+      const auto reopen = [&] {
+        for (Edge_index e : plane) {
+          m.hard[e] = false;
+          set_seam(mesh, m.seams, m.seam_vertices, e, false);
+        }
+      };
+      for (Edge_index e : plane) {
+        m.hard[e] = true;
+        set_seam(mesh, m.seams, m.seam_vertices, e, true);
+      }
+      const Patch_view view(mesh, m.seams, m.seam_vertices, halves[0]);
+      if (plane.empty() || !view.is_disc() || !Patch_view(mesh, m.seams, m.seam_vertices, halves[1]).is_disc()) {
+        reopen();
+        continue;
+      }
+      Developability_result layout;
+      layout.uv.assign(view.number_of_wedges(), Eigen::Vector2d::Zero());
+      for (std::size_t i = 0; i < halves[0].size(); ++i) {
+        const std::size_t whole_face = local[halves[0][i]];
+        for (int k = 0; k < 3; ++k)  // corner k: the same halfedge in both views
+          layout.uv[static_cast<std::size_t>(view.wedges(i)[k])] =
+              piece.uv[static_cast<std::size_t>(piece.corner_wedges[whole_face][k])];
+      }
+      measure_flattening(view, Patch_geometry(view), options.test, layout);
+      const std::vector<Run_target> runs = boundary_run_targets(view);
+      if (layout.passes && worst_run_error(runs, layout.uv) > options.max_mismatch / 2) {
+        // The centre seam was no seam in the piece's layout: its sides pulled to length.
+        bool flattened = false;
+        layout = internal::equalised_layout(view, layout.uv, options, flattened);
+        if (!layout.passes) {  // afresh, as a union is laid out
+          const Flattening start = flatten_lscm(view, Patch_geometry(view));
+          if (start.ok) layout = internal::equalised_layout(view, start.uv, options, flattened);
+        }
+      }
+      if (!layout.passes || worst_run_error(runs, layout.uv) > options.max_mismatch / 2) {
+        reopen();
+        continue;
+      }
+      if (std::any_of(halves[0].begin(), halves[0].end(), [&](Face_index f) { return image_face[f] == Face_index(); })) {
+        reopen();
+        continue;
+      }
+      layout.tester = piece.tester;
+      Flattened_patch half = make_flattened_patch(view, halves[0], std::move(layout));
+      Flattened_patch image = internal::carry_piece(mesh, half, mesh, image_face, image_vertex, true);
+      std::vector<Face_index> expected = halves[1], carried = image.faces;
+      std::sort(expected.begin(), expected.end());
+      std::sort(carried.begin(), carried.end());
+      if (carried != expected) {
+        reopen();
+        continue;
+      }
+      pieces[s] = std::move(half);
+      pieces[s + 1] = std::move(image);
+      for (Face_index f : pieces[s + 1].faces) piece_of[f] = s + 1;
+      gone[s + 1] = 0;
+      whole[s] = 0;
+      ++result.split;
+    }
+  };
   for (std::size_t a = 0; a + 1 < pieces.size(); a += 2) {
     const std::size_t b = a + 1;
     if (side[pieces[a].faces.front()] != 0 || side[pieces[b].faces.front()] != 1 ||
@@ -758,6 +845,7 @@ PLUSHSEG_DECL Mirror_pair_merge_result merge_mirror_pairs(Prepared_mesh& prepare
     whole[a] = 1;
   }
   if (merge.absorb_into_symmetric_pieces) absorb_into_whole_pieces();
+  if (merge.split_unfoldable && has_mirror_vertex) split_unfoldable_pieces();
   std::vector<Flattened_patch> kept;
   for (std::size_t k = 0; k < pieces.size(); ++k)
     if (!gone[k]) kept.push_back(std::move(pieces[k]));

@@ -34,6 +34,10 @@ struct Sheet_options {
   /// mm: how far the outline may lie from its mirror image for that (the sewing line moves
   /// by at most this much where the half is unfolded).
   double fold_tolerance = 0.5;
+  /// The shortest fold laid on the fabric's fold, as a share of the piece's extent along it
+  /// (a deep centre dart or a notch leaves a stub): as Mirror_pair_merge_options::min_fold_share,
+  /// which cuts the pieces that fail it in two.
+  double min_fold_share = 0.3;
 };
 
 struct Sheet_seam_side {
