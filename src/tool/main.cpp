@@ -615,6 +615,9 @@ int run(Command_line& cl) {
       const auto mirror_start = clock::now();
       const plushseg::Mirror_half_remap remap = plushseg::mirror_kept_half(prepared, symmetry->plane, pieces);
       layout_side = remap.layout_side;
+      std::vector<std::size_t> unmerged_piece(mesh.number_of_faces());  // each face's piece before the merges
+      for (std::size_t k = 0; k < pieces.size(); ++k)
+        for (plushseg::Face_index f : pieces[k].faces) unmerged_piece[f] = k;
       if (cl.merge_mirror_pairs && removal)  // local seams' pieces stay as that stage left them
         merged_mirror_pairs = plushseg::merge_mirror_pairs(prepared, pieces, merging, final_options, cl.mirror_merge);
       std::vector<bool> carried(mesh.number_of_edges(), false);
@@ -642,10 +645,15 @@ int run(Command_line& cl) {
       plushseg::internal::label_faces_by_piece(mesh, pieces);  // the rebuilt mesh's maps
       seam_map = mesh.property_map<plushseg::Edge_index, bool>("e:seam").first;
       patch = mesh.property_map<plushseg::Face_index, std::size_t>("f:patch").first;
-      // A scrap the mirror merges joined to a larger piece is no longer left.
+      // A scrap the mirror merges joined to a larger piece is no longer left. (Its faces are
+      // the absorption's: the outline teeth moved since may have shifted a few.)
       scraps.clear();
-      for (plushseg::Scrap_left& left : finalized.scraps_left)
-        if (pieces[patch[left.faces.front()]].faces.size() == left.faces.size()) scraps.push_back(std::move(left));
+      for (plushseg::Scrap_left& left : finalized.scraps_left) {
+        const std::size_t was = unmerged_piece[left.faces.front()];
+        const auto& now = pieces[patch[left.faces.front()]].faces;
+        if (std::all_of(now.begin(), now.end(), [&](plushseg::Face_index f) { return unmerged_piece[f] == was; }))
+          scraps.push_back(std::move(left));
+      }
       finalized.scraps_left = std::move(scraps);
       symmetry_seconds += std::chrono::duration<double>(clock::now() - mirror_start).count();
     }
