@@ -812,3 +812,54 @@ TEST(MirrorHalves, APieceThatCannotBeFoldedIsCutInTwoAlongThePlane) {
     }
   }
 }
+
+// A band round a capsule's middle, cut by the plane through its axis: its halves meet along
+// two runs, and their union is a ring. Joined along one run, the other staying a seam (a
+// centre-back seam), it unrolls flat: one piece, a disc within h.
+TEST(MirrorHalves, APairMeetingAlongTwoRunsJoinsAlongOne) {
+  Mirror_plane plane;
+  plane.normal = Vector_3(0, 0, 1);
+  Prepared_mesh prepared =
+      make_mirror_symmetric(prepare_mesh(test::soup_of(test::capsule(0.5, 1.0)), Preparation_options{false}), plane);
+  Surface_mesh& mesh = prepared.mesh;
+  const auto side = mesh.property_map<Face_index, int>("f:mirror_side").first;
+  std::vector<std::size_t> label(mesh.number_of_faces());
+  std::size_t band_faces = 0;
+  for (Face_index f : mesh.faces()) {
+    const double x = face_centroid(mesh, f).x();
+    const std::size_t part = x < -0.5 ? 0 : x < 0.5 ? 1 : 2;
+    label[f] = 3 * static_cast<std::size_t>(side[f]) + part;
+    band_faces += part == 1;
+  }
+  std::vector<Flattened_patch> pieces = kept_half_pieces(prepared, plane, label, 6);
+  Developable_patch_options test;
+  test.local.test.threshold = 0.05;
+  merge_mirror_pairs(prepared, pieces, test);
+  const Surface_mesh& joined = prepared.mesh;
+  const auto seams = joined.property_map<Edge_index, bool>("e:seam").first;
+  const auto seam_vertices = joined.property_map<Vertex_index, bool>("v:seam").first;
+  const auto band = std::find_if(pieces.begin(), pieces.end(), [&](const Flattened_patch& p) {
+    return std::abs(face_centroid(joined, p.faces.front()).x()) < 0.5;
+  });
+  ASSERT_NE(band, pieces.end());
+  ASSERT_EQ(band->faces.size(), band_faces);
+  for (Face_index f : band->faces) EXPECT_LT(std::abs(face_centroid(joined, f).x()), 0.5);
+  const Patch_view view(joined, seams, seam_vertices, band->faces);
+  EXPECT_TRUE(view.is_disc());
+  EXPECT_LE(band->delta, 0.05);
+  EXPECT_EQ(band->flipped_faces, 0u);
+  // The plane's edges inside the band: those of one run seams, the other's not.
+  std::array<std::size_t, 2> run_seams{0, 0}, run_edges{0, 0};
+  for (Edge_index e : joined.edges()) {
+    const Point_3 p = joined.point(joined.vertex(e, 0)), q = joined.point(joined.vertex(e, 1));
+    if (std::abs(p.z()) > 1e-12 || std::abs(q.z()) > 1e-12 || std::abs(p.x() - q.x()) < 1e-12) continue;
+    if (std::max(std::abs(p.x()), std::abs(q.x())) > 0.5 + 1e-9) continue;
+    const std::size_t run = p.y() > 0 ? 0 : 1;
+    ++run_edges[run];
+    run_seams[run] += seams[e];
+  }
+  EXPECT_GT(run_edges[0], 0u);
+  EXPECT_EQ(run_edges[0], run_edges[1]);
+  EXPECT_TRUE((run_seams[0] == run_edges[0] && run_seams[1] == 0) || (run_seams[1] == run_edges[1] && run_seams[0] == 0))
+      << run_seams[0] << " " << run_seams[1];
+}

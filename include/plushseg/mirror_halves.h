@@ -124,6 +124,37 @@ Face_index mirror_image_face(const Surface_mesh& mesh, const MirrorVertexMap& mi
   return Face_index();
 }
 
+// The edges split into the open paths they make, each in order from one end (edges_as_open_path());
+// a part that makes no open path (a loop, a branch) is left out.
+inline std::vector<std::vector<Edge_index>> edges_as_open_paths(const Surface_mesh& mesh,
+                                                                const std::vector<Edge_index>& edges) {
+  std::map<Vertex_index, std::vector<std::size_t>> at;
+  for (std::size_t i = 0; i < edges.size(); ++i)
+    for (int end : {0, 1}) at[mesh.vertex(edges[i], end)].push_back(i);
+  std::vector<char> seen(edges.size(), 0);
+  std::vector<std::vector<Edge_index>> paths;
+  for (std::size_t start = 0; start < edges.size(); ++start) {
+    if (seen[start]) continue;
+    std::vector<Edge_index> part;
+    std::vector<std::size_t> stack{start};
+    seen[start] = 1;
+    while (!stack.empty()) {
+      const std::size_t i = stack.back();
+      stack.pop_back();
+      part.push_back(edges[i]);
+      for (int end : {0, 1})
+        for (std::size_t j : at[mesh.vertex(edges[i], end)])
+          if (!seen[j]) {
+            seen[j] = 1;
+            stack.push_back(j);
+          }
+    }
+    std::vector<Edge_index> path = edges_as_open_path(mesh, part);
+    if (!path.empty()) paths.push_back(std::move(path));
+  }
+  return paths;
+}
+
 // The layout of a piece that is its own mirror image (`mirror`: every vertex's image, as
 // mirror_kept_half() records it) made exactly symmetric: each wedge's point averaged with its
 // mirror wedge's point reflected across the line the layout mirrors about best (through the

@@ -320,8 +320,9 @@ struct Mirror_pair_merge_result {
 /// the final flattening equalises) passes the test and has every side within half the allowed
 /// mismatch. A union that fails whole is tried with the plane seam kept from one end of their
 /// common run (one path of two edges or more): a centre dart, as symmetric as the piece, the
-/// shortest that passes up to three quarters of the run. The plane stays a seam only where a
-/// merge fails. Then each piece that is its own mirror image takes in the mirror pairs and such
+/// shortest that passes up to three quarters of the run. A pair that meets along several runs
+/// (a ring: a collar round a neck) is joined along one of them, the longest first, the others
+/// staying seams, whole or with such a dart. The plane stays a seam only where a merge fails. Then each piece that is its own mirror image takes in the mirror pairs and such
 /// pieces beside it, the smallest first, where the union passes the same way (one piece, its
 /// own mirror image, so one test covers both sides) and keeps its shape (Compact_shape, as
 /// seam removal judges merges: well shaped, or no worse than the larger part; scraps of up to

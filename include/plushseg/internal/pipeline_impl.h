@@ -805,38 +805,60 @@ PLUSHSEG_DECL Mirror_pair_merge_result merge_mirror_pairs(Prepared_mesh& prepare
     // chin). The shortest that passes from either end, up to three quarters of the run: the
     // first quarter that passes, then bisection below it. (Not bisection over the whole run:
     // a dart longer than the curvature needs does not open, its sides touch in the layout.)
-    const std::vector<Edge_index> run =
-        dart || !merge.centre_darts ? std::vector<Edge_index>() : internal::edges_as_open_path(mesh, shared);
-    for (bool from_start : {true, false}) {
-      if (run.size() < 2) break;
-      const auto part = [&](std::size_t length) {
-        const auto n = static_cast<std::ptrdiff_t>(length);
-        return from_start ? std::vector<Edge_index>(run.begin(), run.begin() + n)
-                          : std::vector<Edge_index>(run.end() - n, run.end());
-      };
-      const std::size_t longest = dart ? dart->size() - 1 : run.size();
-      std::size_t fails = 0, passes = 0;
-      Developability_result shortest;
-      for (std::size_t quarter = 1; quarter < 4 && passes == 0; ++quarter) {
-        const std::size_t length = run.size() * quarter / 4;
-        if (length > longest) break;
-        if (length <= fails) continue;
-        shortest = union_layout(faces, shared, part(length));
-        (shortest.passes ? passes : fails) = length;
-      }
-      if (passes == 0) continue;
-      while (passes - fails > 1) {
-        const std::size_t middle = (fails + passes) / 2;
-        Developability_result r = union_layout(faces, shared, part(middle));
-        if (!r.passes) {
-          fails = middle;
-          continue;
+    // A pair that meets along several runs (a collar, at the front and the back of a neck)
+    // makes a ring: it is joined along one run, the longest first, the others staying seams
+    // (a centre-back seam), whole or with such a dart.
+    std::vector<std::vector<Edge_index>> runs;
+    if (!dart && merge.centre_darts) runs = internal::edges_as_open_paths(mesh, shared);
+    std::stable_sort(runs.begin(), runs.end(), [](const auto& x, const auto& y) { return x.size() > y.size(); });
+    for (std::size_t r = 0; r < runs.size() && !dart; ++r) {
+      const std::vector<Edge_index>& run = runs[r];
+      std::vector<Edge_index> apart;  // the other runs
+      for (std::size_t o = 0; o < runs.size(); ++o)
+        if (o != r) apart.insert(apart.end(), runs[o].begin(), runs[o].end());
+      if (!apart.empty()) {
+        Developability_result joined = union_layout(faces, shared, apart);
+        if (joined.passes) {
+          dart = apart;
+          layout = std::move(joined);
+          break;
         }
-        passes = middle;
-        shortest = std::move(r);
       }
-      dart = part(passes);
-      layout = std::move(shortest);
+      std::size_t dart_length = 0;  // along `run`
+      for (bool from_start : {true, false}) {
+        if (run.size() < 2) break;
+        const auto part = [&](std::size_t length) {
+          const auto n = static_cast<std::ptrdiff_t>(length);
+          std::vector<Edge_index> kept = from_start ? std::vector<Edge_index>(run.begin(), run.begin() + n)
+                                                    : std::vector<Edge_index>(run.end() - n, run.end());
+          kept.insert(kept.end(), apart.begin(), apart.end());
+          return kept;
+        };
+        const std::size_t longest = dart ? dart_length - 1 : run.size();
+        std::size_t fails = 0, passes = 0;
+        Developability_result shortest;
+        for (std::size_t quarter = 1; quarter < 4 && passes == 0; ++quarter) {
+          const std::size_t length = run.size() * quarter / 4;
+          if (length > longest) break;
+          if (length <= fails) continue;
+          shortest = union_layout(faces, shared, part(length));
+          (shortest.passes ? passes : fails) = length;
+        }
+        if (passes == 0) continue;
+        while (passes - fails > 1) {
+          const std::size_t middle = (fails + passes) / 2;
+          Developability_result trial = union_layout(faces, shared, part(middle));
+          if (!trial.passes) {
+            fails = middle;
+            continue;
+          }
+          passes = middle;
+          shortest = std::move(trial);
+        }
+        dart = part(passes);
+        dart_length = passes;
+        layout = std::move(shortest);
+      }
     }
     if (!dart) continue;
     join(a, b, std::move(faces), shared, *dart, std::move(layout));
