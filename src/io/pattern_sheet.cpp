@@ -306,20 +306,26 @@ struct Fold_line {
 };
 
 // The parts of a polyline on the drawn side of the line (points on it included), cut where it
-// crosses; with the arc length along `line` where each part starts.
+// crosses; with the arc length along `line` where each part starts. A part that only runs
+// along the line, of a polyline that goes on across it (a side leaving the fold at a shallow
+// angle for the other half), is no part: it lies on the fold.
 std::vector<std::pair<std::vector<Point_2>, double>> drawn_parts(const std::vector<Point_2>& line, const Fold_line& fold) {
+  const bool crosses = std::any_of(line.begin(), line.end(), [&](const Point_2& q) { return fold.side(q) < 0; });
   std::vector<std::pair<std::vector<Point_2>, double>> parts;
   std::vector<Point_2> part;
+  bool beyond = false;  // a point of the part strictly on the drawn side
   double arc = 0, start = 0;
   const auto close = [&] {
-    if (part.size() >= 2 && polyline_length(part) > 1e-9) parts.emplace_back(part, start);
+    if (part.size() >= 2 && polyline_length(part) > 1e-9 && (beyond || !crosses)) parts.emplace_back(part, start);
     part.clear();
+    beyond = false;
   };
   for (std::size_t i = 0; i < line.size(); ++i) {
     const double s = fold.side(line[i]);
     if (s >= 0) {
       if (part.empty()) start = arc;
       part.push_back(s == 0 ? fold.onto(line[i]) : line[i]);
+      beyond = beyond || s > 0;
     }
     if (i + 1 == line.size()) break;
     const double t = fold.side(line[i + 1]);
