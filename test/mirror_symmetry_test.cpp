@@ -415,6 +415,19 @@ std::vector<Flattened_patch> kept_half_pieces(Prepared_mesh& prepared, const Mir
   return pieces;
 }
 
+// The closed cone made symmetric about x = 0, its side and its base each a piece per half,
+// as kept_half_pieces() leaves them (labels: side 0, base 1, per half).
+std::vector<Flattened_patch> cone_side_and_base_pieces(Prepared_mesh& prepared, Mirror_plane& plane, int rings) {
+  plane.normal = Vector_3(1, 0, 0);
+  prepared = make_mirror_symmetric(prepare_mesh(test::soup_of(cone(rings, 32)), Preparation_options{false}), plane);
+  const Surface_mesh& mesh = prepared.mesh;
+  const auto side = mesh.property_map<Face_index, int>("f:mirror_side").first;
+  std::vector<std::size_t> label(mesh.number_of_faces());
+  for (Face_index f : mesh.faces())
+    label[f] = 2 * static_cast<std::size_t>(side[f]) + (face_centroid(mesh, f).z() > 1e-9 ? 0 : 1);
+  return kept_half_pieces(prepared, plane, label, 4);
+}
+
 }  // namespace
 
 // The pieces of the kept half, each followed by its image with its layout reflected: as large
@@ -502,14 +515,8 @@ TEST(MirrorHalves, TheHalfWithFewerPiecesGivesTheLayout) {
 TEST(MirrorHalves, MirrorPairsJoinWithACentreDartWhereTheyMustOnly) {
   constexpr int rings = 8;
   Mirror_plane plane;
-  plane.normal = Vector_3(1, 0, 0);
-  Prepared_mesh prepared = make_mirror_symmetric(prepare_mesh(test::soup_of(cone(rings, 32)), Preparation_options{false}), plane);
-  Surface_mesh& mesh = prepared.mesh;
-  const auto side = mesh.property_map<Face_index, int>("f:mirror_side").first;
-  std::vector<std::size_t> label(mesh.number_of_faces());
-  for (Face_index f : mesh.faces())
-    label[f] = 2 * static_cast<std::size_t>(side[f]) + (face_centroid(mesh, f).z() > 1e-9 ? 0 : 1);
-  std::vector<Flattened_patch> pieces = kept_half_pieces(prepared, plane, label, 4);
+  Prepared_mesh prepared;
+  std::vector<Flattened_patch> pieces = cone_side_and_base_pieces(prepared, plane, rings);
   ASSERT_EQ(pieces.size(), 4u);
   Developable_patch_options test;
   test.local.test.threshold = 0.05;
@@ -760,14 +767,8 @@ TEST(MirrorHalves, AFoldIsStraightAndLongEnough) {
 TEST(MirrorHalves, APieceThatCannotBeFoldedIsCutInTwoAlongThePlane) {
   for (bool split : {true, false}) {
     Mirror_plane plane;
-    plane.normal = Vector_3(1, 0, 0);
-    Prepared_mesh prepared = make_mirror_symmetric(prepare_mesh(test::soup_of(cone(8, 32)), Preparation_options{false}), plane);
-    Surface_mesh& mesh = prepared.mesh;
-    const auto side = mesh.property_map<Face_index, int>("f:mirror_side").first;
-    std::vector<std::size_t> label(mesh.number_of_faces());
-    for (Face_index f : mesh.faces())
-      label[f] = 2 * static_cast<std::size_t>(side[f]) + (face_centroid(mesh, f).z() > 1e-9 ? 0 : 1);
-    std::vector<Flattened_patch> pieces = kept_half_pieces(prepared, plane, label, 4);
+    Prepared_mesh prepared;
+    std::vector<Flattened_patch> pieces = cone_side_and_base_pieces(prepared, plane, 8);
     Developable_patch_options test;
     test.local.test.threshold = 0.05;
     Mirror_pair_merge_options merge;
