@@ -1431,3 +1431,79 @@ TEST(SeamGraph, SegmentsFromAnEdgeListMatchAFullScan) {
   }
   EXPECT_EQ(edges, list.size());
 }
+
+namespace {
+
+// An 8 × 8 flat grid with a dart: a slit along row 4 from the outline at (0, 4) to its tip at
+// (4, 4), laid out flat with the slit's upper side lifted by `lift` from column `from` to the
+// outline (the columns nearer the tip lie on the lower side: there the sides touch).
+struct Slit_grid {
+  Surface_mesh mesh;
+  Seam_edge_map seams;
+  Seam_vertex_map seam_vertices;
+  std::vector<Edge_index> slit;  // from the tip
+  Slit_grid() {
+    CGAL::make_grid(8, 8, mesh, [](std::size_t i, std::size_t j) { return Point_3(double(i), double(j), 0); }, true);
+    seams = mesh.add_property_map<Edge_index, bool>("e:seam", false).first;
+    seam_vertices = mesh.add_property_map<Vertex_index, bool>("v:seam", false).first;
+    const auto at = [&](int i, int j) {
+      for (Vertex_index v : mesh.vertices())
+        if (mesh.point(v) == Point_3(i, j, 0)) return v;
+      return Vertex_index();
+    };
+    for (int i = 4; i > 0; --i) {
+      const Edge_index e = mesh.edge(mesh.halfedge(at(i, 4), at(i - 1, 4)));
+      set_seam(mesh, seams, seam_vertices, e, true);
+      slit.push_back(e);
+    }
+  }
+  Patch_view view() const {
+    return Patch_view(mesh, seams, seam_vertices, std::vector<Face_index>(mesh.faces().begin(), mesh.faces().end()));
+  }
+  std::vector<Eigen::Vector2d> layout(const Patch_view& v, double lift, double from) const {
+    std::vector<Eigen::Vector2d> uv(v.number_of_wedges());
+    for (std::size_t f = 0; f < v.number_of_faces(); ++f) {
+      const Point_3 c = CGAL::centroid(v.point(v.wedges(f)[0]), v.point(v.wedges(f)[1]), v.point(v.wedges(f)[2]));
+      for (int k = 0; k < 3; ++k) {
+        const Point_3& p = v.point(v.wedges(f)[k]);
+        const bool lifted = c.y() > 4 && p.y() == 4 && p.x() <= from;
+        uv[v.wedges(f)[k]] = Eigen::Vector2d(p.x(), p.y() + (lifted ? lift : 0.0));
+      }
+    }
+    return uv;
+  }
+};
+
+}  // namespace
+
+TEST(ScrapAbsorption, ADartWhoseSidesTouchIsFoundFromItsTip) {
+  const Slit_grid grid;
+  const Patch_view view = grid.view();
+  ASSERT_TRUE(view.is_disc());
+  // Laid flat, the dart's two sides lie on each other: all of it crosses.
+  const std::vector<internal::Crossing_dart> flat = internal::crossing_darts(view, grid.layout(view, 0, 0));
+  ASSERT_EQ(flat.size(), 1u);
+  EXPECT_TRUE(flat[0].from_tip);
+  EXPECT_EQ(flat[0].edges, grid.slit);
+  EXPECT_EQ(flat[0].crossing.front(), 0u);
+  EXPECT_EQ(flat[0].crossing.back(), 3u);
+  // Sewing it from the tip through its last crossing edge is sewing it whole: one closure.
+  const auto flat_closures = internal::crossing_dart_closures(flat);
+  ASSERT_EQ(flat_closures.size(), 1u);
+  std::vector<Edge_index> whole = grid.slit;
+  std::sort(whole.begin(), whole.end());
+  EXPECT_EQ(flat_closures[0], whole);
+  // Opened from column 2 to the outline, the sides touch only near the tip (the edges from
+  // (4, 4) to (2, 4)): the dart whole, then its first two edges.
+  const std::vector<internal::Crossing_dart> near_tip = internal::crossing_darts(view, grid.layout(view, 0.5, 2));
+  ASSERT_EQ(near_tip.size(), 1u);
+  EXPECT_EQ(near_tip[0].crossing.back(), 1u);
+  const auto closures = internal::crossing_dart_closures(near_tip);
+  ASSERT_EQ(closures.size(), 2u);
+  EXPECT_EQ(closures[0], whole);
+  std::vector<Edge_index> tip_part(grid.slit.begin(), grid.slit.begin() + 2);
+  std::sort(tip_part.begin(), tip_part.end());
+  EXPECT_EQ(closures[1], tip_part);
+  // Open all the way to the tip, nothing crosses.
+  EXPECT_TRUE(internal::crossing_darts(view, grid.layout(view, 0.5, 3)).empty());
+}

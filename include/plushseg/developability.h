@@ -22,6 +22,7 @@
 #include <cmath>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace plushseg {
@@ -89,17 +90,18 @@ inline double isoperimetric_bound(const Patch_view& patch, const Patch_geometry&
   return std::max(0.0, 1.0 - perimeter * perimeter / (4 * M_PI * g.total_area));
 }
 
-/// Pairs of boundary segments of the flattened patch that intersect, touching included, other
-/// than neighbours sharing a wedge. Boxes first (CGAL's box_intersection_d), then exact
-/// segment predicates.
-inline std::size_t count_boundary_overlaps(const Patch_view& patch,
-                                           const std::vector<Eigen::Vector2d>& uv) {
+/// The pairs of boundary halfedges of the flattened patch whose segments intersect, touching
+/// included, other than neighbours sharing a wedge. Boxes first (CGAL's box_intersection_d),
+/// then exact segment predicates.
+inline std::vector<std::pair<Halfedge_index, Halfedge_index>> boundary_overlap_pairs(
+    const Patch_view& patch, const std::vector<Eigen::Vector2d>& uv) {
   struct Segment {
     int a, b;
+    Halfedge_index h;
   };
   std::vector<Segment> segments;
   for (const auto& loop : patch.boundary_loops())
-    for (Halfedge_index h : loop) segments.push_back({patch.wedge_at_source(h), patch.wedge_at_target(h)});
+    for (Halfedge_index h : loop) segments.push_back({patch.wedge_at_source(h), patch.wedge_at_target(h), h});
   using Box = CGAL::Box_intersection_d::Box_with_info_d<double, 2, std::size_t>;
   std::vector<Box> boxes;
   boxes.reserve(segments.size());
@@ -109,17 +111,24 @@ inline std::size_t count_boundary_overlaps(const Patch_view& patch,
     double hi[2] = {std::max(p.x(), q.x()), std::max(p.y(), q.y())};
     boxes.emplace_back(lo, hi, i);
   }
-  std::size_t count = 0;
+  std::vector<std::pair<Halfedge_index, Halfedge_index>> pairs;
   auto test = [&](const Box& x, const Box& y) {
     const Segment &s = segments[x.info()], &t = segments[y.info()];
     if (s.a == t.a || s.a == t.b || s.b == t.a || s.b == t.b) return;
     const Kernel::Segment_2 u(Point_2(uv[s.a].x(), uv[s.a].y()), Point_2(uv[s.b].x(), uv[s.b].y()));
     const Kernel::Segment_2 v(Point_2(uv[t.a].x(), uv[t.a].y()), Point_2(uv[t.b].x(), uv[t.b].y()));
-    if (CGAL::do_intersect(u, v)) ++count;
+    if (CGAL::do_intersect(u, v)) pairs.emplace_back(s.h, t.h);
   };
   CGAL::box_self_intersection_d<CGAL::Sequential_tag>(
       boxes.begin(), boxes.end(), test, std::ptrdiff_t(10), CGAL::Box_intersection_d::CLOSED);
-  return count;
+  return pairs;
+}
+
+/// How many pairs of boundary segments of the flattened patch intersect
+/// (boundary_overlap_pairs()).
+inline std::size_t count_boundary_overlaps(const Patch_view& patch,
+                                           const std::vector<Eigen::Vector2d>& uv) {
+  return boundary_overlap_pairs(patch, uv).size();
 }
 
 /// Measures a flattening: fills delta, face_area_change, flipped_faces, boundary_overlaps and

@@ -84,6 +84,9 @@ struct Final_flattening_options {
   bool scrap_darts_across_runs = true;
   /// Whether a scrap may be shared out among its neighbours (Seam_removal_options::dissolve_scraps).
   bool dissolve_scraps = Seam_removal_options().dissolve_scraps;
+  /// Whether a scrap's union that crosses itself at a dart is tried with the dart sewn shut
+  /// (Seam_removal_options::close_crossing_darts).
+  bool close_crossing_darts = Seam_removal_options().close_crossing_darts;
   /// absorb_small_final_pieces(): how many times the scraps are absorbed, each time leaving
   /// alone those whose absorption the seams could not follow.
   std::size_t max_absorption_rounds = 4;
@@ -123,6 +126,9 @@ struct Final_flattening_result {
   std::size_t recut_small = 0;     ///< tiny pieces cut anew with a neighbour at the end
   std::size_t darted_small = 0;    ///< tiny pieces absorbed with darts at the end
   std::size_t dissolved_small = 0; ///< tiny pieces shared out among neighbours at the end
+  /// Of the tiny pieces merged at the end, those whose union passed with crossing darts sewn
+  /// shut (Seam_removal_options::close_crossing_darts).
+  std::size_t closed_dart_unions = 0;
   std::size_t absorption_rounds = 0;  ///< passes of the final scrap absorption (0: no scraps)
   /// Scraps whose merge could not follow its seams, left as they were in the last pass.
   std::size_t scraps_left_alone = 0;
@@ -425,6 +431,7 @@ inline Seam_removal_options final_removal_options(const Final_flattening_options
   removal.scrap_darts = options.scrap_darts;
   removal.scrap_darts_across_runs = options.scrap_darts_across_runs;
   removal.dissolve_scraps = options.dissolve_scraps;
+  removal.close_crossing_darts = options.close_crossing_darts;
   removal.reshape_rounds = options.reshape_rounds;
   removal.threads = options.threads;
   return removal;
@@ -519,6 +526,7 @@ std::size_t absorb_small_final_pieces(const Surface_mesh& mesh, Seam_edge_map se
       result.recut_small = merged.recut_small;
       result.darted_small = merged.darted_small;
       result.dissolved_small = merged.dissolved_small;
+      result.closed_dart_unions = merged.closed_dart_unions;
       return changed;
     }
     // The pieces that could not follow their seams (equalising is piece by piece, each side

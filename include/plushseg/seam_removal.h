@@ -23,6 +23,7 @@
 #include <plushseg/internal/parallel.h>
 #include <plushseg/internal/seam_overlay.h>
 #include <plushseg/internal/speculation.h>
+#include <plushseg/internal/union_find.h>
 #include <plushseg/local_seams.h>
 #include <plushseg/patches.h>
 #include <plushseg/piece_shape.h>
@@ -31,6 +32,7 @@
 
 #include <algorithm>
 #include <array>
+#include <deque>
 #include <functional>
 #include <limits>
 #include <map>
@@ -144,6 +146,10 @@ struct Seam_removal_options {
   /// Tried first of the three. Measured so (without darts): 78 / 91 / 72 pieces without, 73 /
   /// 89 / 71 with it.
   bool dissolve_scraps = true;
+  /// A scrap's union with a neighbour that is within h but whose layout's outline crosses
+  /// itself where the sides of a dart (the neighbour's, or the scrap's) cross, is tried again
+  /// with those darts sewn shut: a dart whose sides cross opens nothing.
+  bool close_crossing_darts = true;
   /// Rounds in which neighbours are divided anew where that leaves better shapes, after the
   /// strategy and before the scraps are absorbed (internal::reshape_neighbour_pairs(),
   /// Removal_state::reshape(); 0: none). Measured on the seven bundled toys and two kept back
@@ -224,6 +230,7 @@ struct Seam_removal_result {
   std::size_t darted_small = 0;      ///< scraps absorbed with darts (scrap_darts)
   std::size_t darted_merges = 0;     ///< merges that passed with darts (merge_darts)
   std::size_t dissolved_small = 0;   ///< scraps shared out among neighbours (dissolve_scraps)
+  std::size_t closed_dart_unions = 0;  ///< scraps' unions that passed with crossing darts closed (close_crossing_darts)
   std::size_t reshaped_pairs = 0;    ///< neighbours divided anew for shape (reshape_rounds)
   std::string strategy;
 };
@@ -1300,6 +1307,106 @@ void greedy_pass(State& state, const Importance& importance,
   });
 }
 
+// A dart of a patch (a slit: a run of seam with the patch on both sides, from the outline into
+// the patch) whose sides cross or touch in a layout: its edges in order from its tip where it
+// is one path (else as found), and the positions along it of the edges whose sides cross.
+struct Crossing_dart {
+  std::vector<Edge_index> edges;
+  bool from_tip = false;
+  std::vector<std::size_t> crossing;  // sorted positions in `edges`
+};
+
+// The darts of `view` whose sides cross or touch in the layout `uv` (a dart whose sides cross
+// opens nothing there: the piece it is in no longer needs that part where a scrap joined it).
+inline std::vector<Crossing_dart> crossing_darts(const Patch_view& view, const std::vector<Eigen::Vector2d>& uv) {
+  const Surface_mesh& mesh = view.mesh();
+  const auto in_patch = [&](Halfedge_index h) { return !mesh.is_border(h) && view.local_face(mesh.face(h)) >= 0; };
+  const auto slit = [&](Halfedge_index h) { return in_patch(h) && in_patch(mesh.opposite(h)); };
+  std::vector<Edge_index> slits;
+  for (const auto& loop : view.boundary_loops())
+    for (Halfedge_index h : loop)
+      if (slit(h)) slits.push_back(mesh.edge(h));
+  std::sort(slits.begin(), slits.end());
+  slits.erase(std::unique(slits.begin(), slits.end()), slits.end());
+  if (slits.empty()) return {};
+  // Slits that share a vertex are one dart.
+  std::map<Vertex_index, std::size_t> vertex_index;
+  for (Edge_index e : slits)
+    for (int k = 0; k < 2; ++k) vertex_index.emplace(mesh.vertex(e, k), vertex_index.size());
+  Union_find components(vertex_index.size());
+  for (Edge_index e : slits) components.unite(vertex_index[mesh.vertex(e, 0)], vertex_index[mesh.vertex(e, 1)]);
+  std::set<Edge_index> crossing_edges;
+  std::set<std::size_t> crossing;
+  for (const auto& [g, h] : boundary_overlap_pairs(view, uv))
+    for (Halfedge_index x : {g, h})
+      if (slit(x)) {
+        crossing_edges.insert(mesh.edge(x));
+        crossing.insert(components.find(vertex_index[mesh.source(x)]));
+      }
+  std::map<std::size_t, std::vector<Edge_index>> by_dart;
+  for (Edge_index e : slits) {
+    const std::size_t c = components.find(vertex_index[mesh.vertex(e, 0)]);
+    if (crossing.count(c)) by_dart[c].push_back(e);
+  }
+  std::vector<Crossing_dart> out;
+  for (auto& [c, edges] : by_dart) {
+    Crossing_dart dart;
+    // Ordered from the tip: the end where the patch's outline does not pass.
+    std::map<Vertex_index, std::vector<Edge_index>> at;
+    for (Edge_index e : edges)
+      for (int k = 0; k < 2; ++k) at[mesh.vertex(e, k)].push_back(e);
+    Vertex_index tip;
+    std::size_t ends = 0;
+    bool path = true;
+    for (const auto& [v, incident] : at) {
+      path = path && incident.size() <= 2;
+      if (incident.size() != 1) continue;
+      ++ends;
+      bool on_outline = false;
+      for (Halfedge_index h : CGAL::halfedges_around_target(mesh.halfedge(v), mesh))
+        on_outline = on_outline || (in_patch(h) != in_patch(mesh.opposite(h)));
+      if (!on_outline) tip = v;
+    }
+    if (path && ends == 2 && tip != Vertex_index()) {
+      std::vector<Edge_index> ordered;
+      Vertex_index v = tip;
+      Edge_index previous;
+      while (ordered.size() < edges.size()) {
+        const auto& incident = at[v];
+        const auto next = std::find_if(incident.begin(), incident.end(), [&](Edge_index e) { return e != previous; });
+        if (next == incident.end()) break;
+        ordered.push_back(*next);
+        previous = *next;
+        v = mesh.vertex(*next, 0) == v ? mesh.vertex(*next, 1) : mesh.vertex(*next, 0);
+      }
+      if (ordered.size() == edges.size()) {
+        edges = std::move(ordered);
+        dart.from_tip = true;
+      }
+    }
+    for (std::size_t i = 0; i < edges.size(); ++i)
+      if (crossing_edges.count(edges[i])) dart.crossing.push_back(i);
+    dart.edges = std::move(edges);
+    out.push_back(std::move(dart));
+  }
+  return out;
+}
+
+// The ways to sew the crossing darts shut: each dart whole; then, where the darts are paths,
+// each only from its tip through its last crossing edge (the part nearer the outline stays a
+// dart: sewn from the outline, the rest would be a slit inside the piece). Each sorted.
+inline std::vector<std::vector<Edge_index>> crossing_dart_closures(const std::vector<Crossing_dart>& darts) {
+  std::vector<std::vector<Edge_index>> out(2);
+  for (const Crossing_dart& dart : darts) {
+    out[0].insert(out[0].end(), dart.edges.begin(), dart.edges.end());
+    const std::size_t tip_part = dart.from_tip && !dart.crossing.empty() ? dart.crossing.back() + 1 : dart.edges.size();
+    out[1].insert(out[1].end(), dart.edges.begin(), dart.edges.begin() + static_cast<std::ptrdiff_t>(tip_part));
+  }
+  for (auto& closure : out) std::sort(closure.begin(), closure.end());
+  if (out[1] == out[0]) out.pop_back();  // the same closure is tried once
+  return out;
+}
+
 // What stopped a scrap's union with a neighbour, as evaluated (Scrap_obstacle); a union that
 // passed is judged by the caller (shape, seam lengths).
 inline Scrap_obstacle failed_union_obstacle(const Removal_evaluation& ev, double threshold) {
@@ -1463,6 +1570,40 @@ void absorb_small_pieces(State& state, const Importance& importance,
       std::vector<Scrap_obstacle> stopped(merges.size());
       for (std::size_t k = 0; k < merges.size(); ++k)
         stopped[k] = failed_union_obstacle(evaluations[k], options.test.threshold);
+      // A union within h whose layout crosses itself where a dart of the neighbour's (or
+      // the scrap's) no longer opens: tried again with those darts sewn shut, whole or in part.
+      std::deque<std::vector<Edge_index>> closed_darts;
+      if (options.close_crossing_darts) {
+        for (std::size_t k = 0; k < merges.size(); ++k) {
+          if (stopped[k] != Scrap_obstacle::self_overlap) continue;
+          const Removal_evaluation& ev = evaluations[k];
+          const Developability_result& why = ev.cold_failure.uv.empty() ? ev.failure : ev.cold_failure;
+          const int q = merges[k].first;
+          const Patch_view view = state.merged_view(*merges[k].second, std::min(p, q), std::max(p, q));
+          if (why.uv.size() != view.number_of_wedges()) continue;
+          const std::vector<std::vector<Edge_index>> closures = crossing_dart_closures(crossing_darts(view, why.uv));
+          for (const std::vector<Edge_index>& closure : closures) {
+            if (closure.empty()) continue;
+            std::vector<Edge_index> edges = *merges[k].second;
+            edges.insert(edges.end(), closure.begin(), closure.end());
+            std::sort(edges.begin(), edges.end());
+            Removal_evaluation again = state.evaluate(edges, std::min(p, q), std::max(p, q), true);
+            ++result.tests;
+            if (!again.passes) continue;
+            closed_darts.push_back(std::move(edges));
+            merges[k].second = &closed_darts.back();
+            evaluations[k] = std::move(again);
+            stopped[k] = Scrap_obstacle::no_union;
+            passing.push_back(k);
+            ++result.closed_dart_unions;
+            break;
+          }
+        }
+        std::stable_sort(passing.begin(), passing.end(), [&](std::size_t x, std::size_t y) {
+          const Removal_evaluation &ex = evaluations[x], &ey = evaluations[y];
+          return ex.defect_change < ey.defect_change || (ex.defect_change == ey.defect_change && ex.delta < ey.delta);
+        });
+      }
       for (std::size_t k : passing) {
         const int q = merges[k].first;
         if (!shape_passes(q, evaluations[k].shape)) {

@@ -150,6 +150,11 @@ void add_options(CLI::App& app, Command_line& cl) {
                  "Darts with which a scrap no neighbour takes as it is may still be absorbed, "
                  "before it is cut anew with one (0: none)")
       ->capture_default_str();
+  app.add_option("--close-crossing-darts", cl.removal.removal.close_crossing_darts,
+                 "A scrap whose union with a neighbour is within the threshold but whose layout's "
+                 "outline crosses itself where a dart's sides cross is tried again with that dart "
+                 "sewn shut, whole or from its tip (true/false)")
+      ->capture_default_str();
   app.add_option("--merge-darts", cl.removal.removal.merge_darts,
                  "Darts with which two pieces whose union fails by little may still merge, "
                  "where the darted piece's shape passes (0: none)")
@@ -610,6 +615,7 @@ int run(Command_line& cl) {
     final_options.reshape_rounds = cl.removal.removal.reshape_rounds;
     if (!removal || !cl.final_teeth) final_options.teeth_reweight_rounds = 0;
     final_options.dissolve_scraps = cl.removal.removal.dissolve_scraps;
+    final_options.close_crossing_darts = cl.removal.removal.close_crossing_darts;
     finalized = plushseg::finalize_flattening(prepared, seams, pieces, merging, final_options);
     if (halves) {
       const auto mirror_start = clock::now();

@@ -134,6 +134,7 @@ Json seam_removal_json(const Seam_removal_result& r, std::size_t pieces_before,
   j["recut_small_pieces"] = r.recut_small;
   j["darted_small_pieces"] = r.darted_small;
   j["dissolved_small_pieces"] = r.dissolved_small;
+  j["closed_dart_unions"] = r.closed_dart_unions;
   j["darted_merges"] = r.darted_merges;
   j["reshaped_pairs"] = r.reshaped_pairs;
   j["tests"] = r.tests;
@@ -256,6 +257,7 @@ Json final_flattening_json(const Final_flattening_result& r, const Pattern_check
   j["recut_small_pieces"] = r.recut_small;
   j["darted_small_pieces"] = r.darted_small;
   j["dissolved_small_pieces"] = r.dissolved_small;
+  j["closed_dart_unions"] = r.closed_dart_unions;
   j["absorption_rounds"] = r.absorption_rounds;
   j["scraps_left_alone"] = r.scraps_left_alone;
   j["reshaped_pairs"] = r.reshaped_pairs;
