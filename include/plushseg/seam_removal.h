@@ -1549,10 +1549,13 @@ void absorb_small_pieces(State& state, const Importance& importance,
         if (evaluations[k].passes) passing.push_back(k);
       }
       // The least shape defect added, then the lowest δ; the first of equals.
-      std::stable_sort(passing.begin(), passing.end(), [&](std::size_t x, std::size_t y) {
-        const Removal_evaluation &ex = evaluations[x], &ey = evaluations[y];
-        return ex.defect_change < ey.defect_change || (ex.defect_change == ey.defect_change && ex.delta < ey.delta);
-      });
+      const auto rank_passing = [&] {
+        std::stable_sort(passing.begin(), passing.end(), [&](std::size_t x, std::size_t y) {
+          const Removal_evaluation &ex = evaluations[x], &ey = evaluations[y];
+          return ex.defect_change < ey.defect_change || (ex.defect_change == ey.defect_change && ex.delta < ey.delta);
+        });
+      };
+      rank_passing();
       // A piece that is a scrap by its width alone is no scrap by its size: it goes only where
       // the union's shape (or, dissolved, each grown neighbour's) passes as a merge's must
       // (refuses_shape()). Else the union wraps round a neighbour, or the seams it shares on
@@ -1599,10 +1602,7 @@ void absorb_small_pieces(State& state, const Importance& importance,
             break;
           }
         }
-        std::stable_sort(passing.begin(), passing.end(), [&](std::size_t x, std::size_t y) {
-          const Removal_evaluation &ex = evaluations[x], &ey = evaluations[y];
-          return ex.defect_change < ey.defect_change || (ex.defect_change == ey.defect_change && ex.delta < ey.delta);
-        });
+        rank_passing();
       }
       for (std::size_t k : passing) {
         const int q = merges[k].first;
