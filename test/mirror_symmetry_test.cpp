@@ -663,6 +663,11 @@ TEST(MirrorHalves, EdgesAsOpenPath) {
       internal::edges_as_open_path(mesh, {generator[2], generator[0], generator[3], generator[1]});
   ASSERT_EQ(path.size(), 4u);
   EXPECT_TRUE(path == generator || path == std::vector<Edge_index>(generator.rbegin(), generator.rend()));
+  // From a given end: from the apex, the generator as it runs; from its other end, reversed.
+  const std::vector<Edge_index> shuffled{generator[2], generator[0], generator[3], generator[1]};
+  EXPECT_EQ(internal::edges_as_open_path(mesh, shuffled, Vertex_index(0)), generator);
+  EXPECT_EQ(internal::edges_as_open_path(mesh, shuffled, vertex(4, 0)),
+            std::vector<Edge_index>(generator.rbegin(), generator.rend()));
   std::vector<Edge_index> ring;
   for (int i = 0; i < 8; ++i) ring.push_back(edge(vertex(1, i), vertex(1, (i + 1) % 8)));
   EXPECT_TRUE(internal::edges_as_open_path(mesh, ring).empty());

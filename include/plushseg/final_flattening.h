@@ -126,8 +126,8 @@ struct Final_flattening_result {
   std::size_t recut_small = 0;     ///< tiny pieces cut anew with a neighbour at the end
   std::size_t darted_small = 0;    ///< tiny pieces absorbed with darts at the end
   std::size_t dissolved_small = 0; ///< tiny pieces shared out among neighbours at the end
-  /// Of the tiny pieces merged at the end, those whose union passed with crossing darts sewn
-  /// shut (Seam_removal_options::close_crossing_darts).
+  /// Tiny pieces' unions at the end that passed once crossing darts were sewn shut
+  /// (Seam_removal_options::close_crossing_darts), whether or not the union taken was one.
   std::size_t closed_dart_unions = 0;
   std::size_t absorption_rounds = 0;  ///< passes of the final scrap absorption (0: no scraps)
   /// Scraps whose merge could not follow its seams, left as they were in the last pass.

@@ -20,6 +20,7 @@
 #pragma once
 
 #include <plushseg/developability.h>
+#include <plushseg/internal/edge_paths.h>
 #include <plushseg/internal/parallel.h>
 #include <plushseg/internal/seam_overlay.h>
 #include <plushseg/internal/speculation.h>
@@ -230,7 +231,9 @@ struct Seam_removal_result {
   std::size_t darted_small = 0;      ///< scraps absorbed with darts (scrap_darts)
   std::size_t darted_merges = 0;     ///< merges that passed with darts (merge_darts)
   std::size_t dissolved_small = 0;   ///< scraps shared out among neighbours (dissolve_scraps)
-  std::size_t closed_dart_unions = 0;  ///< scraps' unions that passed with crossing darts closed (close_crossing_darts)
+  /// Scraps' unions that passed once crossing darts were sewn shut (close_crossing_darts),
+  /// whether or not the union taken was one.
+  std::size_t closed_dart_unions = 0;
   std::size_t reshaped_pairs = 0;    ///< neighbours divided anew for shape (reshape_rounds)
   std::string strategy;
 };
@@ -1352,35 +1355,21 @@ inline std::vector<Crossing_dart> crossing_darts(const Patch_view& view, const s
   for (auto& [c, edges] : by_dart) {
     Crossing_dart dart;
     // Ordered from the tip: the end where the patch's outline does not pass.
-    std::map<Vertex_index, std::vector<Edge_index>> at;
+    std::map<Vertex_index, std::size_t> degree;
     for (Edge_index e : edges)
-      for (int k = 0; k < 2; ++k) at[mesh.vertex(e, k)].push_back(e);
+      for (int k = 0; k < 2; ++k) ++degree[mesh.vertex(e, k)];
     Vertex_index tip;
-    std::size_t ends = 0;
-    bool path = true;
-    for (const auto& [v, incident] : at) {
-      path = path && incident.size() <= 2;
-      if (incident.size() != 1) continue;
-      ++ends;
+    for (const auto& [v, d] : degree) {
+      if (d != 1) continue;
       bool on_outline = false;
       for (Halfedge_index h : CGAL::halfedges_around_target(mesh.halfedge(v), mesh))
         on_outline = on_outline || (in_patch(h) != in_patch(mesh.opposite(h)));
       if (!on_outline) tip = v;
     }
-    if (path && ends == 2 && tip != Vertex_index()) {
-      std::vector<Edge_index> ordered;
-      Vertex_index v = tip;
-      Edge_index previous;
-      while (ordered.size() < edges.size()) {
-        const auto& incident = at[v];
-        const auto next = std::find_if(incident.begin(), incident.end(), [&](Edge_index e) { return e != previous; });
-        if (next == incident.end()) break;
-        ordered.push_back(*next);
-        previous = *next;
-        v = mesh.vertex(*next, 0) == v ? mesh.vertex(*next, 1) : mesh.vertex(*next, 0);
-      }
-      if (ordered.size() == edges.size()) {
-        edges = std::move(ordered);
+    if (tip != Vertex_index()) {
+      std::vector<Edge_index> path = edges_as_open_path(mesh, edges, tip);
+      if (!path.empty()) {
+        edges = std::move(path);
         dart.from_tip = true;
       }
     }
