@@ -1067,6 +1067,26 @@ TEST(FinalFlattening, AnArmLeftAtTheEndIsRedrawnWithItsSeamsEqual) {
   }
 }
 
+// The tool's warning and report.json's "passed" come from here: each promise, in order.
+TEST(PatternCheck, NamesTheFirstPromiseBroken) {
+  Pattern_check check;
+  EXPECT_TRUE(check.passed());
+  EXPECT_EQ(check.broken_promise(), "");
+  check.worst_seam_mismatch = 0.0124;
+  EXPECT_FALSE(check.passed());
+  EXPECT_EQ(check.broken_promise(), "the two sides of a seam differ by 1.24 % (at most 0.50 %)");
+  EXPECT_TRUE(check.passed(0.02));
+  check.worst_seam_mismatch = std::numeric_limits<double>::quiet_NaN();  // never measured
+  EXPECT_FALSE(check.passed(1.0));
+  check.worst_seam_mismatch = 0;
+  check.self_overlapping_pieces = 1;
+  EXPECT_EQ(check.broken_promise(), "1 piece whose outline crosses itself");
+  check.self_overlapping_pieces = 2;
+  EXPECT_EQ(check.broken_promise(), "2 pieces whose outlines cross themselves");
+  check.flipped_faces = 3;
+  EXPECT_EQ(check.broken_promise(), "3 flipped faces");
+}
+
 // The lower half of a 16 × 16 grid with an arm up the right side (x > ¾, y from ½ to ⅞) round
 // its neighbour, which is the rest. Their union fails (at most 400 of its 512 faces pass). The
 // seam between them, 1⅜ long, runs from the left side at y = ½ round the arm to the right side

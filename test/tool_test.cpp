@@ -636,6 +636,10 @@ TEST(Tool, AwkwardSmallMeshesGetSewablePieces) {
     EXPECT_GE(report["pieces"]["count"].get<int>(), c.min_pieces) << c.name;
     const auto& checks = report["final_flattening"]["checks"];
     EXPECT_TRUE(checks["passed"].get<bool>() || !c.sides_agree) << c.name;
+    // A pattern that fails its checks says so on stderr, one that passes stays quiet.
+    EXPECT_EQ(r.err.find("warning: the pattern fails its checks") != std::string::npos,
+              !checks["passed"].get<bool>())
+        << c.name << ": " << r.err;
     EXPECT_EQ(checks["flipped_faces"].get<int>(), 0) << c.name;
     EXPECT_EQ(checks["self_overlapping_pieces"].get<int>(), 0) << c.name;
     EXPECT_LT(checks["worst_seam_mismatch"].get<double>(), 0.02) << c.name;

@@ -24,10 +24,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <deque>
 #include <limits>
 #include <numeric>
 #include <set>
+#include <string>
 #include <vector>
 
 namespace plushseg {
@@ -682,6 +684,26 @@ struct Pattern_check {
   double worst_delta = 0;
   std::vector<Piece_shape> shapes;  ///< one per piece
   Piece_shape_summary shape;        ///< weighted by the pieces' 3D areas
+
+  /// The first of the pipeline's promises the layouts break, in words (no flipped face, no
+  /// piece whose outline crosses itself, both sides of every seam within `max_mismatch`
+  /// relative, Final_flattening_options::max_mismatch); empty when they keep them all.
+  std::string broken_promise(double max_mismatch = Final_flattening_options().max_mismatch) const {
+    if (flipped_faces > 0) return std::to_string(flipped_faces) + (flipped_faces == 1 ? " flipped face" : " flipped faces");
+    if (self_overlapping_pieces > 0)
+      return std::to_string(self_overlapping_pieces) +
+             (self_overlapping_pieces == 1 ? " piece whose outline crosses itself" : " pieces whose outlines cross themselves");
+    if (!(worst_seam_mismatch <= max_mismatch)) {
+      char text[120];
+      std::snprintf(text, sizeof text, "the two sides of a seam differ by %.2f %% (at most %.2f %%)",
+                    100 * worst_seam_mismatch, 100 * max_mismatch);
+      return text;
+    }
+    return {};
+  }
+  bool passed(double max_mismatch = Final_flattening_options().max_mismatch) const {
+    return broken_promise(max_mismatch).empty();
+  }
 };
 
 inline Pattern_check check_patterns(const Surface_mesh& mesh, Seam_edge_map seams, Seam_vertex_map seam_vertices,

@@ -789,6 +789,10 @@ int run(Command_line& cl) {
   }
   out.commit(all_outputs);
   bar.clear();
+  // The outputs are written either way (a person may still cut from them), but a pattern that
+  // breaks a promise says so where it is seen, not only in report.json.
+  if (const std::string broken = check.broken_promise(); local && !broken.empty())
+    std::fprintf(stderr, "plushseg: warning: the pattern fails its checks: %s (see report.json)\n", broken.c_str());
   return success;
 }
 

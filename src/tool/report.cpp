@@ -295,8 +295,7 @@ Json final_flattening_json(const Final_flattening_result& r, const Pattern_check
                  {"self_overlapping_pieces", check.self_overlapping_pieces},
                  {"worst_seam_mismatch", check.worst_seam_mismatch},
                  {"worst_delta", check.worst_delta},
-                 {"passed", check.flipped_faces == 0 && check.self_overlapping_pieces == 0 &&
-                                check.worst_seam_mismatch <= 0.005}};
+                 {"passed", check.passed()}};
   return j;
 }
 
