@@ -442,6 +442,72 @@ TEST(DartLines, AWanderingDartBecomesStraightAndComesBack) {
   EXPECT_TRUE(cap.s.is_disc(1));
 }
 
+// A tree of slits: the cap's wandering dart with a branch of one edge from a vertex J halfway
+// along it. J is a junction, so the dart is three seam segments: mouth → J, which ends at no
+// tip, J → tip and J → the branch's tip. The slit from the mouth to J is drawn straight too
+// (Dart_line_options::slit_segments), and only then.
+TEST(DartLines, ASlitBetweenTwoJunctionsIsDrawnStraightToo) {
+  for (const bool slits : {true, false}) {
+    Darted_cap cap;
+    Surface_mesh& mesh = cap.s.mesh;
+    ASSERT_GE(cap.dart.size(), 6u);
+    // The dart's vertices from the mouth; J the one halfway.
+    std::vector<Vertex_index> path{cap.mouth};
+    for (Edge_index e : cap.dart) {
+      const Vertex_index a = mesh.vertex(e, 0), b = mesh.vertex(e, 1);
+      path.push_back(a == path.back() ? b : a);
+    }
+    ASSERT_EQ(path.back(), cap.tip);
+    const std::size_t j = path.size() / 2;
+    const Vertex_index junction = path[j];
+    Vertex_index branch_tip;
+    for (Halfedge_index h : CGAL::halfedges_around_source(junction, mesh))
+      if (!cap.s.seam_vertices[mesh.target(h)]) {
+        bool beside = false;  // not next to the dart elsewhere, so that the branch stays a tip
+        for (Halfedge_index g : CGAL::halfedges_around_source(mesh.target(h), mesh))
+          beside = beside || (mesh.target(g) != junction && cap.s.seam_vertices[mesh.target(g)]);
+        if (beside) continue;
+        branch_tip = mesh.target(h);
+        cap.s.kept[mesh.edge(h)] = true;
+        break;
+      }
+    ASSERT_NE(branch_tip, Vertex_index()) << "no free neighbour for the branch";
+    seams_from_labels(mesh, cap.s.piece, cap.s.kept, cap.s.seams, cap.s.seam_vertices);
+    double to_junction = 0;  // the wandering slit's length
+    for (std::size_t k = 0; k < j; ++k)
+      to_junction += std::sqrt(CGAL::squared_distance(mesh.point(path[k]), mesh.point(path[k + 1])));
+    const double before = cap.kept_length();
+    const double chord = std::sqrt(CGAL::squared_distance(mesh.point(cap.mouth), mesh.point(junction)));
+    ASSERT_GT(to_junction, 1.05 * chord) << "the slit to J should wander";
+
+    Dart_line_options options;
+    options.slit_segments = slits;
+    const Dart_line_result r = straighten_darts(mesh, cap.s.piece, cap.s.kept, cap.s.seams, cap.s.seam_vertices,
+                                                cap.old_dart, cap.new_dart, options);
+    EXPECT_EQ(r.darts, 2u) << slits;
+    EXPECT_EQ(r.slit_segments, slits ? 1u : 0u);
+    EXPECT_EQ(r.straightened_slits, slits ? 1u : 0u);
+    EXPECT_TRUE(CGAL::is_valid_polygon_mesh(mesh));
+    // The tree keeps its ends and its junction: one seam edge at the mouth (the rim's two
+    // besides), three at J, one at each tip.
+    std::vector<int> valence(mesh.number_of_vertices(), 0);
+    for (Edge_index e : mesh.edges())
+      if (cap.s.kept[e]) ++valence[mesh.vertex(e, 0)], ++valence[mesh.vertex(e, 1)];
+    EXPECT_EQ(valence[cap.mouth], 1) << slits;
+    EXPECT_EQ(valence[junction], 3) << slits;
+    EXPECT_EQ(valence[cap.tip], 1) << slits;
+    EXPECT_EQ(valence[branch_tip], 1) << slits;
+    if (slits) {
+      // Straight from the mouth to J: as long as the plane section through them, to 1 %.
+      EXPECT_LT(cap.kept_length(), before - 0.5 * (to_junction - chord)) << "wandering part " << to_junction << " chord " << chord;
+      for (Edge_index e : mesh.edges())
+        if (cap.new_dart[e] != no_dart) EXPECT_TRUE(cap.s.kept[e]);
+    }
+    for (std::size_t p = 0; p < 2; ++p) EXPECT_TRUE(cap.s.is_disc(p)) << p << " " << slits;
+    for (Face_index f : mesh.faces()) EXPECT_GT(test::smallest_face_angle(mesh, f), CGAL_PI / 180) << f;
+  }
+}
+
 TEST(DartLines, ADartKeepsItsConePointsAndItsEdgesWhereItMust) {
   {  // Every vertex a cone point: the dart keeps its edges.
     Darted_cap cap;

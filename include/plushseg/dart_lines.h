@@ -14,6 +14,12 @@
 // part whose line would leave its piece, meet another seam or cross a face that folds over in
 // that plane keeps its edges.
 //
+// The other slits inside a piece, which end at no tip (a tree of darts between its branch
+// points and its mouths, the cut that opens a tube from outline to outline), are drawn
+// straight the same way from one end to the other where Dart_line_options::slit_segments asks:
+// they are a fifth (spot, stuffedtoy) to over half (dino) of the slits' length, and on cow and
+// dino more jagged than the darts.
+//
 // Only `kept` changes (the seams inside a piece are the kept ones; seams_from_labels() makes
 // "e:seam" from it), and the caller's maps record which edges were and are each dart's, so
 // that restore_dart() gives a dart its old course back where its piece no longer passes the
@@ -34,11 +40,22 @@ struct Dart_line_options {
   /// which is straight between such points: a piece that took the cone point inside would
   /// no longer flatten (Seam_curve_options::pinned_angle_defect).
   double pinned_angle_defect = 0.05;
+  /// The slits inside a piece that end at no tip are drawn straight too, from one end to the
+  /// other (between the cone points on them): the segments of a tree of darts between its
+  /// branch points and mouths, and the cuts that open a tube from outline to outline, which
+  /// neither the darts nor the seam curves (seams between two pieces) re-trace. Off by
+  /// default: with the whole pipeline, dino's seam jaggedness 1.120 → 1.108 (its worst curve of
+  /// five edges or more 1.47 → 1.36) and cow's 1.124 → 1.119, but dino 67 → 69 pieces and
+  /// armadillo's surface in spiky pieces 33 → 44 % (Seam_curve_options::straight_slits).
+  bool slit_segments = false;
 };
 
 struct Dart_line_result {
   std::size_t darts = 0;          ///< seam segments inside a piece that end at a tip
   std::size_t straightened = 0;   ///< re-traced as straight lines
+  /// Seam segments inside a piece from junction to junction (Dart_line_options::slit_segments),
+  /// and those re-traced as straight lines.
+  std::size_t slit_segments = 0, straightened_slits = 0;
   std::size_t added_vertices = 0;
 };
 
@@ -278,6 +295,7 @@ Dart_line_result straighten_darts(Surface_mesh& mesh, FacePieceMap piece, KeptEd
   compute_angle_defect(mesh, angle_defect);
   const std::vector<std::size_t> valence = seam_valence(mesh, seams);
   std::vector<std::vector<Halfedge_index>> darts;
+  std::vector<char> is_slit;  // per dart: a slit from junction to junction
   for (const auto& segment : extract_seam_segments(mesh, seams)) {
     if (segment.closed) continue;
     const Halfedge_index first = segment.halfedges.front();
@@ -292,12 +310,18 @@ Dart_line_result straighten_darts(Surface_mesh& mesh, FacePieceMap piece, KeptEd
     if (valence[a] == 1 && valence[b] != 1) {  // mouth first
       std::reverse(dart.begin(), dart.end());
       for (Halfedge_index& h : dart) h = mesh.opposite(h);
-    } else if (!(valence[b] == 1 && valence[a] != 1)) {
+    } else if (valence[b] == 1 && valence[a] != 1) {
+    } else if (options.slit_segments && valence[a] != 1 && valence[b] != 1 && a != b) {
+      is_slit.push_back(1);
+      darts.push_back(std::move(dart));
+      continue;
+    } else {
       continue;
     }
+    is_slit.push_back(0);
     darts.push_back(std::move(dart));
   }
-  result.darts = darts.size();
+  for (char slit : is_slit) ++(slit ? result.slit_segments : result.darts);
   for (std::size_t k = 0; k < darts.size(); ++k) {
     // The parts between the cone points the dart keeps.
     std::vector<std::vector<Halfedge_index>> parts(1);
@@ -311,7 +335,7 @@ Dart_line_result straighten_darts(Surface_mesh& mesh, FacePieceMap piece, KeptEd
         straightened = internal::straighten_dart_part(mesh, piece, kept, seams, seam_vertices, old_dart, new_dart,
                                                       part, k, options, maps, result.added_vertices) ||
                        straightened;
-    result.straightened += straightened;
+    if (straightened) ++(is_slit[k] ? result.straightened_slits : result.straightened);
   }
   mesh.remove_property_map(angle_defect);
   seams_from_labels(mesh, piece, kept, seams, seam_vertices);

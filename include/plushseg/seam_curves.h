@@ -74,6 +74,8 @@ struct Seam_curve_options {
   /// smooth_piece_seams(): the darts re-traced as straight lines too (dart_lines.h), each
   /// given back where its piece no longer passes.
   bool straight_darts = true;
+  /// With straight_darts, the other slits inside a piece too (Dart_line_options::slit_segments).
+  bool straight_slits = false;
 };
 
 struct Seam_curve_result {
@@ -92,6 +94,9 @@ struct Seam_curve_result {
   /// smooth_piece_seams(): darts found, re-traced as straight lines (straighten_darts()), and
   /// given back to their edges because their piece failed the test on the new outline.
   std::size_t darts = 0, straight_darts = 0, restored_darts = 0;
+  /// smooth_piece_seams(): the other slits inside a piece (Dart_line_options::slit_segments),
+  /// and those re-traced as straight lines; those given back count in restored_darts.
+  std::size_t slit_segments = 0, straight_slits = 0;
 };
 
 namespace internal {

@@ -69,6 +69,7 @@ struct Command_line {
   std::string measure = "absolute";
   plushseg::Seam_removal_pipeline_options removal;
   plushseg::Piece_splitting_options splitting;
+  plushseg::Seam_curve_options curves;
   bool split_necks = true;
   bool final_teeth = true;
   std::string seam_curves = "smooth";
@@ -158,6 +159,11 @@ void add_options(CLI::App& app, Command_line& cl) {
   app.add_option("--merge-darts", cl.removal.removal.merge_darts,
                  "Darts with which two pieces whose union fails by little may still merge, "
                  "where the darted piece's shape passes (0: none)")
+      ->capture_default_str();
+  app.add_option("--straight-slits", cl.curves.straight_slits,
+                 "With --seam-curves smooth, draw straight not only the darts but the other slits "
+                 "inside a piece (a tree of darts between its branches, the cut that opens a tube), "
+                 "each given back where its piece no longer passes (true/false)")
       ->capture_default_str();
   app.add_option("--split-necks", cl.split_necks,
                  "After seam removal, cut a branching piece at its neck where both parts keep "
@@ -604,7 +610,7 @@ int run(Command_line& cl) {
       }
     }
     if (removal && cl.seam_curves == "smooth") {  // local seams' pieces stay as the paper's stage left them
-      curves = plushseg::smooth_piece_seams(prepared, seams, pieces, merging, {}, cl.structural.threads);
+      curves = plushseg::smooth_piece_seams(prepared, seams, pieces, merging, cl.curves, cl.structural.threads);
       initial_seams.resize(mesh.number_of_edges(), false);  // the refinement's edges were no seams
     }
     plushseg::Final_flattening_options final_options;

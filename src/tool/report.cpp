@@ -225,6 +225,8 @@ Json seam_curves_json(const Seam_curve_result& r) {
               {"curves_given_back", r.undone_curves},
               {"darts", r.darts},
               {"straight_darts", r.straight_darts},
+              {"other_slits", r.slit_segments},
+              {"straight_slits", r.straight_slits},
               {"darts_given_back", r.restored_darts},
               {"added_vertices", r.added_vertices},
               {"added_faces", r.added_faces}};

@@ -371,12 +371,15 @@ PLUSHSEG_DECL Seam_curve_result smooth_piece_seams(Prepared_mesh& prepared, Stru
     Dart_line_options dart_options;
     dart_options.snap_fraction = options.snap_fraction;
     dart_options.pinned_angle_defect = options.pinned_angle_defect;
+    dart_options.slit_segments = options.straight_slits;
     const std::size_t faces_before = mesh.number_of_faces();
     const Dart_line_result darts =
         straighten_darts(mesh, patch, kept, m.seams, m.seam_vertices, old_dart, new_dart, dart_options);
     result.added_faces += mesh.number_of_faces() - faces_before;
     result.darts = darts.darts;
     result.straight_darts = darts.straightened;
+    result.slit_segments = darts.slit_segments;
+    result.straight_slits = darts.straightened_slits;
     result.added_vertices += darts.added_vertices;
     for (Edge_index e : mesh.edges())
       if (new_dart[e] != no_dart) straight_darts[patch[mesh.face(mesh.halfedge(e))]].insert(new_dart[e]);
