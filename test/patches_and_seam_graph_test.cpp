@@ -498,7 +498,8 @@ TEST(DartLines, ASlitBetweenTwoJunctionsIsDrawnStraightToo) {
     EXPECT_EQ(valence[cap.tip], 1) << slits;
     EXPECT_EQ(valence[branch_tip], 1) << slits;
     if (slits) {
-      // Straight from the mouth to J: as long as the plane section through them, to 1 %.
+      // Straight from the mouth to J: at least half of the wandering slit's excess over the
+      // chord is gone (the line follows the sphere, a little longer than the chord).
       EXPECT_LT(cap.kept_length(), before - 0.5 * (to_junction - chord)) << "wandering part " << to_junction << " chord " << chord;
       for (Edge_index e : mesh.edges())
         if (cap.new_dart[e] != no_dart) EXPECT_TRUE(cap.s.kept[e]);

@@ -306,19 +306,16 @@ Dart_line_result straighten_darts(Surface_mesh& mesh, FacePieceMap piece, KeptEd
     for (Halfedge_index h : segment.halfedges) all_kept = all_kept && kept[mesh.edge(h)];
     if (!all_kept) continue;
     const Vertex_index a = mesh.source(first), b = mesh.target(segment.halfedges.back());
+    // A dart has a tip at one end; a slit (Dart_line_options::slit_segments) at neither.
+    const bool tip_at_a = valence[a] == 1, tip_at_b = valence[b] == 1;
+    const bool slit = !tip_at_a && !tip_at_b;
+    if (tip_at_a == tip_at_b && !(slit && options.slit_segments && a != b)) continue;
     std::vector<Halfedge_index> dart = segment.halfedges;
-    if (valence[a] == 1 && valence[b] != 1) {  // mouth first
+    if (tip_at_a) {  // mouth first
       std::reverse(dart.begin(), dart.end());
       for (Halfedge_index& h : dart) h = mesh.opposite(h);
-    } else if (valence[b] == 1 && valence[a] != 1) {
-    } else if (options.slit_segments && valence[a] != 1 && valence[b] != 1 && a != b) {
-      is_slit.push_back(1);
-      darts.push_back(std::move(dart));
-      continue;
-    } else {
-      continue;
     }
-    is_slit.push_back(0);
+    is_slit.push_back(slit);
     darts.push_back(std::move(dart));
   }
   for (char slit : is_slit) ++(slit ? result.slit_segments : result.darts);
