@@ -520,7 +520,9 @@ TEST(MirrorHalves, MirrorPairsJoinWithACentreDartWhereTheyMustOnly) {
   ASSERT_EQ(pieces.size(), 4u);
   Developable_patch_options test;
   test.local.test.threshold = 0.05;
-  const Mirror_pair_merge_result merged = merge_mirror_pairs(prepared, pieces, test);
+  Mirror_pair_merge_options merge;
+  merge.split_gain = std::numeric_limits<double>::infinity();  // the joined side stays whole
+  const Mirror_pair_merge_result merged = merge_mirror_pairs(prepared, pieces, test, {}, merge);
   EXPECT_EQ(merged.merged, 2u);
   EXPECT_EQ(merged.darted, 1u);
   ASSERT_EQ(pieces.size(), 2u);
@@ -573,6 +575,7 @@ TEST(MirrorHalves, APieceItsOwnMirrorImageTakesInThePairBesideIt) {
     test.local.test.threshold = 0.05;
     Mirror_pair_merge_options merge;
     merge.absorb_into_symmetric_pieces = absorb;
+    merge.split_gain = std::numeric_limits<double>::infinity();  // the darted side stays whole
     const Mirror_pair_merge_result merged = merge_mirror_pairs(prepared, pieces, test, {}, merge);
     EXPECT_EQ(merged.merged, 2u);  // the side with its centre dart, the strip whole
     EXPECT_EQ(merged.darted, 1u);
@@ -816,6 +819,81 @@ TEST(MirrorHalves, APieceThatCannotBeFoldedIsCutInTwoAlongThePlane) {
       EXPECT_TRUE(seams[e]);
       EXPECT_TRUE(hard[e]);
     }
+  }
+}
+
+// A half annulus in the cone's base, from the rim inwards, centred on the plane: its halves
+// are quarter annuli, nearly convex, and they join (the base is flat) into an arch whose
+// solidity is far below theirs. The arch could go on the fold, but a piece more buys more
+// shape than it costs: it is cut in two along the plane again, each half laid out as before,
+// the plane a hard seam. With no gain asked for it is cut too; with an infinite price it stays
+// one piece.
+TEST(MirrorHalves, APieceWhoseHalvesAreBetterShapedIsCutInTwoAlongThePlane) {
+  const auto in_arch = [](const Point_3& c) { return c.z() < 1e-9 && c.y() < 0 && std::hypot(c.x(), c.y()) > 0.375; };
+  for (double gain : {0.003, 0.0, std::numeric_limits<double>::infinity()}) {
+    Mirror_plane plane;
+    plane.normal = Vector_3(1, 0, 0);
+    Prepared_mesh prepared =
+        make_mirror_symmetric(prepare_mesh(test::soup_of(cone(8, 32)), Preparation_options{false}), plane);
+    Surface_mesh& mesh = prepared.mesh;
+    const auto side = mesh.property_map<Face_index, int>("f:mirror_side").first;
+    std::vector<std::size_t> label(mesh.number_of_faces());
+    for (Face_index f : mesh.faces()) {
+      const Point_3 c = face_centroid(mesh, f);
+      const std::size_t part = c.z() > 1e-9 ? 0 : in_arch(c) ? 1 : 2;  // side, arch, the rest of the base
+      label[f] = 3 * static_cast<std::size_t>(side[f]) + part;
+    }
+    std::vector<Flattened_patch> pieces = kept_half_pieces(prepared, plane, label, 6);
+    ASSERT_EQ(pieces.size(), 6u);
+    const std::vector<Face_index> half_faces = pieces[2].faces;  // the arch's half on the kept side
+    Developable_patch_options test;
+    test.local.test.threshold = 0.05;
+    Mirror_pair_merge_options merge;
+    merge.absorb_into_symmetric_pieces = false;  // else the base takes the arch back in
+    merge.split_gain = gain;
+    const Mirror_pair_merge_result merged = merge_mirror_pairs(prepared, pieces, test, {}, merge);
+    const bool cut = gain < std::numeric_limits<double>::infinity();
+    EXPECT_GE(merged.merged, 1u) << gain;
+    if (cut) EXPECT_GE(merged.split_for_shape, 1u) << gain;  // the cone's side may be cut too
+    else EXPECT_EQ(merged.split_for_shape, 0u) << gain;
+    const Surface_mesh& joined = prepared.mesh;
+    const auto seams = joined.property_map<Edge_index, bool>("e:seam").first;
+    const auto seam_vertices = joined.property_map<Vertex_index, bool>("v:seam").first;
+    const auto hard = joined.property_map<Edge_index, bool>("e:hard_seam").first;
+    std::vector<const Flattened_patch*> arch;
+    for (const Flattened_patch& p : pieces)
+      if (in_arch(face_centroid(joined, p.faces.front()))) arch.push_back(&p);
+    ASSERT_EQ(arch.size(), cut ? 2u : 1u) << gain;
+    Compact_shape judge;
+    for (const Flattened_patch* p : arch) {
+      const Patch_view view(joined, seams, seam_vertices, p->faces);
+      EXPECT_TRUE(view.is_disc());
+      EXPECT_LE(p->delta, 0.05);
+      EXPECT_EQ(p->flipped_faces, 0u);
+      const Piece_shape shape = judge(view, p->uv);
+      // A quarter annulus of radii 3/8 and 1: solidity 0.94; the half annulus 0.86 (less on
+      // the mesh, whose outline is a polygon).
+      if (cut) EXPECT_GT(shape.solidity, 0.88) << gain;
+      else EXPECT_LT(shape.solidity, 0.88) << gain;
+    }
+    if (!cut) continue;
+    // The kept half: the faces it had before the merge.
+    std::vector<Face_index> expected = half_faces, got = arch[0]->faces;
+    std::sort(expected.begin(), expected.end());
+    std::sort(got.begin(), got.end());
+    EXPECT_EQ(got, expected);
+    // Every edge between the arch's halves a hard seam.
+    const auto joined_side = joined.property_map<Face_index, int>("f:mirror_side").first;
+    std::size_t plane_edges = 0;
+    for (Face_index f : arch[0]->faces)
+      for (Halfedge_index h : CGAL::halfedges_around_face(joined.halfedge(f), joined)) {
+        const Face_index g = joined.face(joined.opposite(h));
+        if (g == Surface_mesh::null_face() || joined_side[g] == joined_side[f]) continue;
+        ++plane_edges;
+        EXPECT_TRUE(seams[joined.edge(h)]);
+        EXPECT_TRUE(hard[joined.edge(h)]);
+      }
+    EXPECT_GT(plane_edges, 0u);
   }
 }
 

@@ -302,6 +302,11 @@ struct Mirror_pair_merge_options {
   /// piece drawn in full. Each half keeps its part of the piece's layout (the other half its
   /// mirror image), where that passes the test.
   bool split_unfoldable = true;
+  /// Last too: each piece its own mirror image cut in two along the plane, as above, where that
+  /// lowers its shape defect, area × (1 − quality) (Compact_shape), by at least this share of
+  /// the surface: the price of a piece, as for a cut at a neck (Piece_splitting_options::
+  /// min_gain). One piece fewer is not worth a branching one. Infinity: none is cut for shape.
+  double split_gain = 0.003;
   /// The shortest fold worth laying on the fabric's fold, as a share of the piece's extent
   /// along it (the sheet refuses shorter folds too).
   double min_fold_share = 0.3;
@@ -312,6 +317,7 @@ struct Mirror_pair_merge_result {
   std::size_t darted = 0;  ///< of those, the ones joined with a centre dart
   std::size_t absorbed = 0;  ///< unions with a piece its own mirror image (Mirror_pair_merge_options)
   std::size_t split = 0;     ///< pieces their own mirror image cut in two, as they could not be folded
+  std::size_t split_for_shape = 0;  ///< cut in two as their halves are better shaped (split_gain)
 };
 
 /// After mirror_kept_half(): each piece and its mirror image that meet along the mirror plane
@@ -327,8 +333,9 @@ struct Mirror_pair_merge_result {
 /// own mirror image, so one test covers both sides) and keeps its shape (Compact_shape, as
 /// seam removal judges merges: well shaped, or no worse than the larger part; scraps of up to
 /// `options.small_piece_faces` faces not judged); hard seams off the plane stay. Last, a piece
-/// its own mirror image that cannot be cut on the fold is cut in two along the plane
-/// (Mirror_pair_merge_options::split_unfoldable). Pieces keep their order, a union in its first
+/// its own mirror image that cannot be cut on the fold, or whose halves are better shaped by
+/// more than the price of a piece, is cut in two along the plane
+/// (Mirror_pair_merge_options::split_unfoldable, split_gain). Pieces keep their order, a union in its first
 /// piece's place. Updates "e:seam", "v:seam", "e:hard_seam"
 /// and "f:patch".
 PLUSHSEG_DECL Mirror_pair_merge_result merge_mirror_pairs(Prepared_mesh& prepared, std::vector<Flattened_patch>& pieces,

@@ -183,7 +183,7 @@ void add_options(CLI::App& app, Command_line& cl) {
   app.add_option("--neck-gain", cl.splitting.min_gain,
                  "A neck whose part cut off no neighbour takes is cut on its own (a piece more) "
                  "when that lowers the piece's shape defect by at least this share of the "
-                 "surface's area")
+                 "surface's area; so is a piece its own mirror image along the plane")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app.add_option("--shape-budget", cl.removal.removal.shape_budget,
@@ -630,8 +630,11 @@ int run(Command_line& cl) {
       std::vector<std::size_t> unmerged_piece(mesh.number_of_faces());  // each face's piece before the merges
       for (std::size_t k = 0; k < pieces.size(); ++k)
         for (plushseg::Face_index f : pieces[k].faces) unmerged_piece[f] = k;
-      if (cl.merge_mirror_pairs && removal)  // local seams' pieces stay as that stage left them
-        merged_mirror_pairs = plushseg::merge_mirror_pairs(prepared, pieces, merging, final_options, cl.mirror_merge);
+      if (cl.merge_mirror_pairs && removal) {  // local seams' pieces stay as that stage left them
+        plushseg::Mirror_pair_merge_options mirror_merge = cl.mirror_merge;
+        mirror_merge.split_gain = cl.splitting.min_gain;  // a cut along the plane priced as one at a neck
+        merged_mirror_pairs = plushseg::merge_mirror_pairs(prepared, pieces, merging, final_options, mirror_merge);
+      }
       std::vector<bool> carried(mesh.number_of_edges(), false);
       for (std::size_t e = 0; e < initial_seams.size() && e < remap.edge.size(); ++e)
         if (initial_seams[e])

@@ -343,7 +343,8 @@ Json symmetry_json(const std::string& mode, const Mirror_symmetry& symmetry, con
                    {"merged_mirror_pairs", merged_pairs.merged},
                    {"merged_with_centre_dart", merged_pairs.darted},
                    {"absorbed_into_symmetric_pieces", merged_pairs.absorbed},
-                   {"split_unfoldable_pieces", merged_pairs.split}};
+                   {"split_unfoldable_pieces", merged_pairs.split},
+                   {"split_for_shape", merged_pairs.split_for_shape}};
   if (!note.empty()) j["note"] = note;
   if (layout)
     j["layout"] = {{"mirrored_area_fraction", layout->mirrored_area_fraction},

@@ -708,17 +708,26 @@ PLUSHSEG_DECL Mirror_pair_merge_result merge_mirror_pairs(Prepared_mesh& prepare
   // the plane edges inside it hard seams again: half 0 keeps its part of the layout where that
   // passes (the piece's δ holds for each half of a symmetric layout, but a half's seam sides
   // may end at a new junction), half 1 is its mirror image.
-  const auto split_unfoldable_pieces = [&] {
+  //
+  // So is a piece whose halves are better shaped than the whole by the price of a piece
+  // (Mirror_pair_merge_options::split_gain): one piece fewer is not worth a branching one
+  // (triceratops' back, with the legs' tops it took in: solidity 0.66, each half 0.80).
+  double total_area = 0;
+  for (const Flattened_patch& p : pieces) total_area += p.area;
+  const auto split_along_plane = [&] {
     std::vector<Face_index> image_face(mesh.number_of_faces());
     std::vector<Vertex_index> image_vertex(mesh.number_of_vertices());
     for (Face_index f : mesh.faces()) image_face[f] = internal::mirror_image_face(mesh, mirror_vertex, f);
     for (Vertex_index v : mesh.vertices()) image_vertex[v] = mirror_vertex[v];
+    const Compact_shape judge;
     for (std::size_t s = 0; s + 1 < pieces.size(); s += 2) {
       if (gone[s] || !whole[s] || !gone[s + 1]) continue;
       const Flattened_patch& piece = pieces[s];
-      if (internal::foldable_layout(Patch_view(mesh, m.seams, m.seam_vertices, piece.faces), mirror_vertex, side,
-                                    piece.uv, merge.min_fold_share))
-        continue;
+      const Patch_view whole_view(mesh, m.seams, m.seam_vertices, piece.faces);
+      const bool foldable =
+          internal::foldable_layout(whole_view, mirror_vertex, side, piece.uv, merge.min_fold_share);
+      if (foldable && !(merge.split_gain < std::numeric_limits<double>::infinity())) continue;
+      if (!foldable && !merge.split_unfoldable) continue;
       std::map<Face_index, std::size_t> local;
       for (std::size_t i = 0; i < piece.faces.size(); ++i) local[piece.faces[i]] = i;
       std::array<std::vector<Face_index>, 2> halves;
@@ -754,6 +763,13 @@ PLUSHSEG_DECL Mirror_pair_merge_result merge_mirror_pairs(Prepared_mesh& prepare
           layout.uv[static_cast<std::size_t>(view.wedges(i)[k])] =
               piece.uv[static_cast<std::size_t>(piece.corner_wedges[whole_face][k])];
       }
+      if (foldable) {  // cut only for the halves' shape: the defect area × (1 − quality) they save
+        const double saved = piece.area * (judge.quality(judge(view, layout.uv)) - judge.quality(judge(whole_view, piece.uv)));
+        if (!(saved >= merge.split_gain * total_area)) {
+          reopen();
+          continue;
+        }
+      }
       measure_flattening(view, Patch_geometry(view), options.test, layout);
       const std::vector<Run_target> runs = boundary_run_targets(view);
       if (layout.passes && worst_run_error(runs, layout.uv) > options.max_mismatch / 2) {
@@ -788,7 +804,7 @@ PLUSHSEG_DECL Mirror_pair_merge_result merge_mirror_pairs(Prepared_mesh& prepare
       for (Face_index f : pieces[s + 1].faces) piece_of[f] = s + 1;
       gone[s + 1] = 0;
       whole[s] = 0;
-      ++result.split;
+      ++(foldable ? result.split_for_shape : result.split);
     }
   };
   for (std::size_t a = 0; a + 1 < pieces.size(); a += 2) {
@@ -870,7 +886,7 @@ PLUSHSEG_DECL Mirror_pair_merge_result merge_mirror_pairs(Prepared_mesh& prepare
     whole[a] = 1;
   }
   if (merge.absorb_into_symmetric_pieces) absorb_into_whole_pieces();
-  if (merge.split_unfoldable && has_mirror_vertex) split_unfoldable_pieces();
+  if (has_mirror_vertex) split_along_plane();
   std::vector<Flattened_patch> kept;
   for (std::size_t k = 0; k < pieces.size(); ++k)
     if (!gone[k]) kept.push_back(std::move(pieces[k]));
