@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
       plushseg::remove_unneeded_seams(mesh, seams, std::move(local), test).pieces;
   plushseg::straighten_piece_seams(mesh, seams, pieces, test);
   plushseg::split_branching_pieces(mesh, seams, pieces, test);  // cut at their necks
+  plushseg::absorb_scraps(mesh, seams, pieces, test);           // no scrap left for the curves
   plushseg::smooth_piece_seams(mesh, seams, pieces, test);      // seams as smooth curves
   const plushseg::Final_flattening_result sewn = plushseg::finalize_flattening(mesh, seams, pieces, test);
   double worst = 0;

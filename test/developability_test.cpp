@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <set>
 
 using namespace plushseg;
 
@@ -927,6 +928,74 @@ TEST(SeamStraightening, SmoothPathsKeepAPassingPartitionAndZigzagLess) {
   const double rough_after = r.length_after / r.smoothed_length_after;
   EXPECT_LT(rough_after, rough_before);
   EXPECT_NEAR(after, before - (r.cost_before - r.cost_after), 1e-9 * before);
+}
+
+// A scrap cut off the largest piece of triceratops (its faces round one of its outline's
+// vertices) goes back before the seam curves are traced: the union is the piece that passed.
+// Every piece still passes and the pieces still partition the mesh into discs.
+TEST(ScrapAbsorption, BeforeTheSeamCurvesAScrapGoesBackIntoItsPiece) {
+  After_removal r = through_seam_removal("triceratops.off");
+  Surface_mesh& mesh = r.prepared.mesh;
+  const internal::Seam_maps m(mesh);
+  const Developable_patch_options options;
+  const std::size_t largest = static_cast<std::size_t>(
+      std::max_element(r.pieces.begin(), r.pieces.end(),
+                       [](const auto& a, const auto& b) { return a.faces.size() < b.faces.size(); }) -
+      r.pieces.begin());
+  const std::set<Face_index> in_piece(r.pieces[largest].faces.begin(), r.pieces[largest].faces.end());
+  // The first outline vertex whose faces in the piece, two to six, leave the rest a disc.
+  std::vector<Face_index> scrap, rest;
+  for (Face_index f : r.pieces[largest].faces) {
+    for (Vertex_index v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) {
+      if (!m.seam_vertices[v]) continue;
+      std::vector<Face_index> fan;
+      for (Face_index g : CGAL::faces_around_target(mesh.halfedge(v), mesh))
+        if (g != Surface_mesh::null_face() && in_piece.count(g)) fan.push_back(g);
+      if (fan.size() < 2 || fan.size() > 6) continue;
+      std::vector<Face_index> others;
+      for (Face_index g : r.pieces[largest].faces)
+        if (std::find(fan.begin(), fan.end(), g) == fan.end()) others.push_back(g);
+      std::vector<Edge_index> cut;
+      for (Face_index g : fan)
+        for (Halfedge_index h : CGAL::halfedges_around_face(mesh.halfedge(g), mesh)) {
+          const Face_index o = mesh.face(mesh.opposite(h));
+          if (o != Surface_mesh::null_face() && in_piece.count(o) && std::find(fan.begin(), fan.end(), o) == fan.end())
+            cut.push_back(mesh.edge(h));
+        }
+      for (Edge_index e : cut) set_seam(mesh, m.seams, m.seam_vertices, e, true);
+      if (Patch_view(mesh, m.seams, m.seam_vertices, fan).is_disc() &&
+          Patch_view(mesh, m.seams, m.seam_vertices, others).is_disc()) {
+        scrap = fan;
+        rest = others;
+        break;
+      }
+      for (Edge_index e : cut) set_seam(mesh, m.seams, m.seam_vertices, e, false);
+    }
+    if (!scrap.empty()) break;
+  }
+  ASSERT_FALSE(scrap.empty());
+  const auto piece_of = [&](const std::vector<Face_index>& faces) {
+    const Patch_view view(mesh, m.seams, m.seam_vertices, faces);
+    const Patch_geometry g(view);
+    Developability_result laid;
+    laid.uv = flatten_lscm(view, g).uv;
+    measure_flattening(view, g, options.local.test, laid);
+    return make_flattened_patch(view, faces, std::move(laid));
+  };
+  r.pieces[largest] = piece_of(rest);
+  r.pieces.push_back(piece_of(scrap));
+  const std::size_t before = r.pieces.size();
+  const Final_flattening_result absorbed = absorb_scraps(r.prepared, r.structural, r.pieces, options);
+  EXPECT_GE(absorbed.absorbed_small + absorbed.darted_small + absorbed.dissolved_small, 1u);
+  EXPECT_LT(r.pieces.size(), before);
+  // The scrap's faces lie in a piece that is no scrap.
+  for (const Flattened_patch& p : r.pieces)
+    if (std::find(p.faces.begin(), p.faces.end(), scrap.front()) != p.faces.end()) EXPECT_GE(p.faces.size(), 10u);
+  for (const Flattened_patch& p : r.pieces) {
+    EXPECT_LE(p.delta, options.local.test.threshold);
+    EXPECT_EQ(p.flipped_faces, 0u);
+  }
+  expect_partition_into_discs(mesh, r.pieces);
 }
 
 TEST(SeamCurves, OnTriceratopsThePiecesStayValidAndTheSameForAnyThreadCount) {

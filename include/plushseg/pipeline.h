@@ -276,6 +276,20 @@ PLUSHSEG_DECL Seam_curve_result smooth_piece_seams(Prepared_mesh& prepared, Stru
                                                    const Seam_curve_options& options = {},
                                                    std::size_t threads = 0);
 
+/// Before smooth_piece_seams(): the scraps seam removal left merged into a neighbour, as
+/// finalize_flattening() merges them (absorb_small_final_pieces(): whole, with darts, cut anew
+/// or shared out, each union passing the test and able to follow its seams), so that the
+/// curves are traced along the seams that stay. On the refined mesh the same unions fail more
+/// often, on its small corner faces: armadillo at 30 cm ends in 144 pieces (49 of them scraps)
+/// instead of 154 (54); of the other data models only dino and cat change, by little. Where
+/// the seams cannot follow the merges taken, the pass is undone and tried again as there
+/// (Final_flattening_options::max_absorption_rounds). Updates "e:seam", "v:seam" and
+/// "f:patch"; Final_flattening_result counts what it merged.
+PLUSHSEG_DECL Final_flattening_result absorb_scraps(Prepared_mesh& prepared, Structural_seams& structural,
+                                                    std::vector<Flattened_patch>& pieces,
+                                                    const Developable_patch_options& patch_options,
+                                                    Final_flattening_options options = {});
+
 /// Stage 10 after remove_unneeded_seams(): pieces relaxed, both sides of every seam brought to
 /// one length (splitting pieces that cannot follow, see finalize_pieces(), then merging the
 /// tiny pieces that leaves where the seams still agree, see absorb_small_final_pieces(),

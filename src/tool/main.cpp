@@ -526,6 +526,7 @@ int run(Command_line& cl) {
   plushseg::Outline_teeth_result teeth;
   plushseg::Piece_splitting_result necks;
   plushseg::Seam_curve_result curves;
+  plushseg::Final_flattening_result scraps_before_curves;  // absorb_scraps()
   plushseg::Final_flattening_result finalized;
   // The options of the stages that merge, and of every one after them: the re-weighting asked
   // for (--merge-reweight) on top of the local seams' own.
@@ -609,10 +610,6 @@ int run(Command_line& cl) {
         necks = plushseg::split_branching_pieces(prepared, seams, pieces, merging, cl.splitting);
       }
     }
-    if (removal && cl.seam_curves == "smooth") {  // local seams' pieces stay as the paper's stage left them
-      curves = plushseg::smooth_piece_seams(prepared, seams, pieces, merging, cl.curves, cl.structural.threads);
-      initial_seams.resize(mesh.number_of_edges(), false);  // the refinement's edges were no seams
-    }
     plushseg::Final_flattening_options final_options;
     if (!removal) final_options.small_piece_faces = 0;  // local seams' pieces as they are, sewable
     final_options.threads = cl.structural.threads;
@@ -622,6 +619,12 @@ int run(Command_line& cl) {
     if (!removal || !cl.final_teeth) final_options.teeth_reweight_rounds = 0;
     final_options.dissolve_scraps = cl.removal.removal.dissolve_scraps;
     final_options.close_crossing_darts = cl.removal.removal.close_crossing_darts;
+    if (removal && cl.seam_curves == "smooth") {  // local seams' pieces stay as the paper's stage left them
+      // The scraps first, so that the curves are traced along the seams that stay.
+      scraps_before_curves = plushseg::absorb_scraps(prepared, seams, pieces, merging, final_options);
+      curves = plushseg::smooth_piece_seams(prepared, seams, pieces, merging, cl.curves, cl.structural.threads);
+      initial_seams.resize(mesh.number_of_edges(), false);  // the refinement's edges were no seams
+    }
     finalized = plushseg::finalize_flattening(prepared, seams, pieces, merging, final_options);
     if (halves) {
       const auto mirror_start = clock::now();
@@ -775,7 +778,10 @@ int run(Command_line& cl) {
       report["outline_teeth"] = plushseg::tool::outline_teeth_json(teeth);
       report["neck_splitting"] = plushseg::tool::piece_splitting_json(necks);
     }
-    if (removal && cl.seam_curves == "smooth") report["seam_curves"] = plushseg::tool::seam_curves_json(curves);
+    if (removal && cl.seam_curves == "smooth") {
+      report["scraps_before_curves"] = plushseg::tool::scraps_before_curves_json(scraps_before_curves);
+      report["seam_curves"] = plushseg::tool::seam_curves_json(curves);
+    }
     report["final_flattening"] = plushseg::tool::final_flattening_json(finalized, check, pieces);
     const plushseg::tool::Piece_units units{millimetres_per_working_unit, sheet_options.allowance};
     report["pieces"] = plushseg::tool::pieces_json(pieces, measures, check, cl.developable, units);

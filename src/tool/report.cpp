@@ -232,6 +232,15 @@ Json seam_curves_json(const Seam_curve_result& r) {
               {"added_faces", r.added_faces}};
 }
 
+Json scraps_before_curves_json(const Final_flattening_result& r) {
+  return Json{{"absorbed_small_pieces", r.absorbed_small},
+              {"recut_small_pieces", r.recut_small},
+              {"darted_small_pieces", r.darted_small},
+              {"dissolved_small_pieces", r.dissolved_small},
+              {"closed_dart_unions", r.closed_dart_unions},
+              {"absorption_rounds", r.absorption_rounds}};
+}
+
 Json seam_straightening_json(const Seam_straightening_result& r) {
   Json j;
   j["segments"] = r.segments;

@@ -512,6 +512,39 @@ PLUSHSEG_DECL Seam_curve_result smooth_piece_seams(Prepared_mesh& prepared, Stru
   return result;
 }
 
+namespace internal {
+
+// The final stages' test, set in `options` as well: the tester re-weights too
+// (Final_flattening_options::arap_reweight_rounds), since on the seam curves' refined mesh the
+// scraps' unions and fresh layouts fail on the small corner faces.
+inline Developable_patch_options final_stage_test(const Developable_patch_options& patch_options,
+                                                  Final_flattening_options& options) {
+  options.test = stage_test(patch_options);
+  options.local = patch_options.local;
+  Developable_patch_options tester = patch_options;
+  tester.arap.reweight_rounds = std::max(tester.arap.reweight_rounds, options.arap_reweight_rounds);
+  return tester;
+}
+
+}  // namespace internal
+
+PLUSHSEG_DECL Final_flattening_result absorb_scraps(Prepared_mesh& prepared, Structural_seams& structural,
+                                                    std::vector<Flattened_patch>& pieces,
+                                                    const Developable_patch_options& patch_options,
+                                                    Final_flattening_options options) {
+  Surface_mesh& mesh = prepared.mesh;
+  internal::Stage_timer timer(structural.timings);
+  const internal::Seam_maps m(mesh);
+  Final_flattening_result result;
+  internal::with_tester(internal::final_stage_test(patch_options, options), [&](const auto& tester) {
+    absorb_small_final_pieces(mesh, m.seams, m.seam_vertices, m.hard, m.weight, pieces, tester, options, result);
+    return 0;
+  });
+  internal::label_faces_by_piece(mesh, pieces);
+  timer.lap("scrap absorption");
+  return result;
+}
+
 PLUSHSEG_DECL Final_flattening_result finalize_flattening(Prepared_mesh& prepared, Structural_seams& structural,
                                                    std::vector<Flattened_patch>& pieces,
                                                    const Developable_patch_options& patch_options,
@@ -519,13 +552,7 @@ PLUSHSEG_DECL Final_flattening_result finalize_flattening(Prepared_mesh& prepare
   Surface_mesh& mesh = prepared.mesh;
   internal::Stage_timer timer(structural.timings);
   const internal::Seam_maps m(mesh);
-  options.test = internal::stage_test(patch_options);
-  options.local = patch_options.local;
-  // The tester too re-weights (Final_flattening_options::arap_reweight_rounds): on the seam
-  // curves' refined mesh the scraps' unions and fresh layouts fail on the small corner faces.
-  Developable_patch_options final_options = patch_options;
-  final_options.arap.reweight_rounds = std::max(final_options.arap.reweight_rounds, options.arap_reweight_rounds);
-  const Final_flattening_result result = internal::with_tester(final_options, [&](const auto& tester) {
+  const Final_flattening_result result = internal::with_tester(internal::final_stage_test(patch_options, options), [&](const auto& tester) {
     Final_flattening_result r = finalize_pieces(mesh, m.seams, m.seam_vertices, m.weight, pieces, tester, options);
     absorb_small_final_pieces(mesh, m.seams, m.seam_vertices, m.hard, m.weight, pieces, tester, options, r);
     reshape_final_pieces(mesh, m.seams, m.seam_vertices, m.hard, m.weight, pieces, tester, options, r);
