@@ -779,7 +779,7 @@ int run(Command_line& cl) {
       report["neck_splitting"] = plushseg::tool::piece_splitting_json(necks);
     }
     if (removal && cl.seam_curves == "smooth") {
-      report["scraps_before_curves"] = plushseg::tool::scraps_before_curves_json(scraps_before_curves);
+      report["scraps_before_curves"] = plushseg::tool::scrap_absorption_json(scraps_before_curves);
       report["seam_curves"] = plushseg::tool::seam_curves_json(curves);
     }
     report["final_flattening"] = plushseg::tool::final_flattening_json(finalized, check, pieces);

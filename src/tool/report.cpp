@@ -232,7 +232,7 @@ Json seam_curves_json(const Seam_curve_result& r) {
               {"added_faces", r.added_faces}};
 }
 
-Json scraps_before_curves_json(const Final_flattening_result& r) {
+Json scrap_absorption_json(const Final_flattening_result& r) {
   return Json{{"absorbed_small_pieces", r.absorbed_small},
               {"recut_small_pieces", r.recut_small},
               {"darted_small_pieces", r.darted_small},
@@ -264,12 +264,7 @@ Json final_flattening_json(const Final_flattening_result& r, const Pattern_check
   j["relaid_pieces"] = r.relaid_pieces;
   j["equalised_pieces"] = r.equalised_pieces;
   j["kept_pieces"] = r.kept_pieces;
-  j["absorbed_small_pieces"] = r.absorbed_small;
-  j["recut_small_pieces"] = r.recut_small;
-  j["darted_small_pieces"] = r.darted_small;
-  j["dissolved_small_pieces"] = r.dissolved_small;
-  j["closed_dart_unions"] = r.closed_dart_unions;
-  j["absorption_rounds"] = r.absorption_rounds;
+  j.update(scrap_absorption_json(r));
   j["scraps_left_alone"] = r.scraps_left_alone;
   j["reshaped_pairs"] = r.reshaped_pairs;
   j["reshapes_given_back"] = r.reshapes_given_back;

@@ -50,9 +50,10 @@ Json outline_teeth_json(const Outline_teeth_result& result);
 /// off given to a neighbour, flattenings, and the seam length added.
 Json piece_splitting_json(const Piece_splitting_result& result);
 Json seam_curves_json(const Seam_curve_result& result);
-/// The scraps absorbed before the seam curves (absorb_scraps()): merged whole, cut anew, with
-/// darts, shared out; unions that passed with a crossing dart sewn shut; passes.
-Json scraps_before_curves_json(const Final_flattening_result& result);
+/// What a scrap absorption did (absorb_scraps(), and the final flattening's): scraps merged
+/// whole, cut anew, with darts, shared out; unions that passed with a crossing dart sewn shut;
+/// passes.
+Json scrap_absorption_json(const Final_flattening_result& result);
 /// The final flattening: what it did, the scraps it left (by their index in `pieces`) with what
 /// stopped each one's nearest union, and the checks every run makes on the written layouts.
 Json final_flattening_json(const Final_flattening_result& result, const Pattern_check& check,
