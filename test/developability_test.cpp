@@ -998,6 +998,49 @@ TEST(ScrapAbsorption, BeforeTheSeamCurvesAScrapGoesBackIntoItsPiece) {
   expect_partition_into_discs(mesh, r.pieces);
 }
 
+// The pieces a scrap absorption takes in, and whose being left alone changes a round
+// (absorb_small_final_pieces() skips a round that would repeat the last): the scraps by size,
+// and with min_piece_width the pieces narrower than it.
+TEST(ScrapAbsorption, TheScrapsAndTheNarrowPiecesAreTheOnesTakenIn) {
+  After_removal r = through_seam_removal("triceratops.off");
+  Surface_mesh& mesh = r.prepared.mesh;
+  const internal::Seam_maps m(mesh);
+  const Arap_tester tester;
+  const Seam_removal_options options;
+  ASSERT_EQ(options.min_piece_width, 0.0);
+  const Removal_state<Arap_tester> state(mesh, m.seams, m.seam_vertices, m.hard, m.weight, r.pieces, tester, options);
+  double total = 0;
+  for (const Flattened_patch& p : r.pieces) total += p.area;
+  std::size_t scraps = 0;
+  std::vector<double> widths;
+  for (int p = 0; p < static_cast<int>(r.pieces.size()); ++p) {
+    const Flattened_patch& piece = r.pieces[static_cast<std::size_t>(p)];
+    const bool scrap = piece.faces.size() < options.small_piece_faces || piece.area < options.small_piece_area * total;
+    EXPECT_EQ(internal::is_scrap_by_size(state, p, options), scrap);
+    EXPECT_EQ(internal::is_scrap_or_narrow(state, p, options), scrap);  // no width asked
+    scraps += scrap;
+    if (!scrap) widths.push_back(state.width(p));
+  }
+  EXPECT_GT(scraps, 0u);
+  ASSERT_GT(widths.size(), 2u);
+  // A width between the pieces' that are no scraps: those under it are narrow, the others not.
+  std::sort(widths.begin(), widths.end());
+  Seam_removal_options narrow = options;
+  narrow.min_piece_width = widths[widths.size() / 2];
+  std::size_t narrow_pieces = 0, wide_pieces = 0;
+  for (int p = 0; p < static_cast<int>(r.pieces.size()); ++p) {
+    if (internal::is_scrap_by_size(state, p, narrow)) {
+      EXPECT_TRUE(internal::is_scrap_or_narrow(state, p, narrow));
+      continue;
+    }
+    const bool taken = internal::is_scrap_or_narrow(state, p, narrow);
+    EXPECT_EQ(taken, state.width(p) < narrow.min_piece_width);
+    ++(taken ? narrow_pieces : wide_pieces);
+  }
+  EXPECT_GT(narrow_pieces, 0u);
+  EXPECT_GT(wide_pieces, 0u);
+}
+
 TEST(SeamCurves, OnTriceratopsThePiecesStayValidAndTheSameForAnyThreadCount) {
   After_removal one = through_seam_removal("triceratops.off");
   After_removal two = one;

@@ -508,11 +508,18 @@ std::size_t absorb_small_final_pieces(const Surface_mesh& mesh, Seam_edge_map se
     return internal::follows_its_seams(view, piece.uv, options);
   };
   std::vector<int> left_alone;  // pieces of `before` whose absorption the seams cannot follow
+  std::size_t newly_left = 0;    // where the pieces the last round left alone begin in it
   for (std::size_t round = 0; round < options.max_absorption_rounds; ++round) {
     if (round > 0) restore();
+    Removal_state<Tester> state(mesh, seams, seam_vertices, hard, weights, pieces, tester, removal);
+    // Left alone, a piece that is neither scrap nor narrow changes nothing (it may still take
+    // a scrap in): where the last round left only such pieces, this one would repeat it
+    // (triceratops, symmetric: the third round of three, 0.4 s of the tool's 3.9 s).
+    if (round > 0 && std::none_of(left_alone.begin() + static_cast<std::ptrdiff_t>(newly_left), left_alone.end(),
+                                  [&](int b) { return internal::is_scrap_or_narrow(state, b, removal); }))
+      break;
     result.absorption_rounds = round + 1;
     result.scraps_left_alone = left_alone.size();
-    Removal_state<Tester> state(mesh, seams, seam_vertices, hard, weights, pieces, tester, removal);
     Seam_removal_result merged;
     internal::absorb_small_pieces(state, Mean_unnaturalness{}, removal, merged, left_alone, follows);
     pieces = state.take_pieces();
@@ -538,6 +545,7 @@ std::size_t absorb_small_final_pieces(const Surface_mesh& mesh, Seam_edge_map se
     // lengths alike until the scrap's were pulled to them: the scraps absorbed on either side
     // of those seams stay as they were instead.
     const std::size_t left_before = left_alone.size();
+    newly_left = left_before;
     std::vector<char> made_by_absorption(pieces.size(), 0);
     for (std::size_t k = 0; k < pieces.size(); ++k) {
       const std::vector<Face_index>& faces = pieces[k].faces;

@@ -1460,6 +1460,20 @@ inline Scrap_left nearest_scrap_union(const Surface_mesh& mesh, std::vector<Face
 // `left_alone`: pieces of the state as it was made (their indices) that stay as they are.
 // `follows`, when given, must also accept a plain merge's piece (on the merged patch) before it
 // is applied; the next best neighbour is tried where it does not.
+// Whether piece p of `state` is a scrap by its size (small_piece_faces, small_piece_area).
+template <class State>
+bool is_scrap_by_size(const State& state, int p, const Seam_removal_options& options) {
+  return state.piece(p).faces.size() < options.small_piece_faces ||
+         state.piece(p).area < options.small_piece_area * state.total_area();
+}
+
+// Whether absorb_small_pieces() takes piece p of `state` in: a scrap by its size, or narrower
+// than min_piece_width.
+template <class State>
+bool is_scrap_or_narrow(const State& state, int p, const Seam_removal_options& options) {
+  return is_scrap_by_size(state, p, options) || (options.min_piece_width > 0 && state.width(p) < options.min_piece_width);
+}
+
 template <class State, class Importance>
 void absorb_small_pieces(State& state, const Importance& importance,
                          const Seam_removal_options& options, Seam_removal_result& result,
@@ -1475,13 +1489,8 @@ void absorb_small_pieces(State& state, const Importance& importance,
     left.obstacle = Scrap_obstacle::seam_lengths;
     obstacles[p] = {0, left};
   }
-  auto scrap_by_size = [&](int p) {
-    return state.piece(p).faces.size() < options.small_piece_faces ||
-           state.piece(p).area < options.small_piece_area * state.total_area();
-  };
-  auto small = [&](int p) {
-    return scrap_by_size(p) || (options.min_piece_width > 0 && state.width(p) < options.min_piece_width);
-  };
+  auto scrap_by_size = [&](int p) { return is_scrap_by_size(state, p, options); };
+  auto small = [&](int p) { return is_scrap_or_narrow(state, p, options); };
   for (;;) {
     const std::vector<Removal_segment> segments = state.segments(importance);
     // The smallest scrap first.
