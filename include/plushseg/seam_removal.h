@@ -1452,14 +1452,6 @@ inline Scrap_left nearest_scrap_union(const Surface_mesh& mesh, std::vector<Face
   return left;
 }
 
-// Scraps (fewer than small_piece_faces faces, or under small_piece_area of the surface):
-// each merges into the neighbour that passes and keeps shapes best (the least shape defect
-// added, then the lowest δ), the shape budget aside: a scrap left on the sheet is worse.
-// Pieces narrower than min_piece_width but no scraps by their size go only where the shape
-// passes.
-// `left_alone`: pieces of the state as it was made (their indices) that stay as they are.
-// `follows`, when given, must also accept a plain merge's piece (on the merged patch) before it
-// is applied; the next best neighbour is tried where it does not.
 // Whether piece p of `state` is a scrap by its size (small_piece_faces, small_piece_area).
 template <class State>
 bool is_scrap_by_size(const State& state, int p, const Seam_removal_options& options) {
@@ -1474,6 +1466,14 @@ bool is_scrap_or_narrow(const State& state, int p, const Seam_removal_options& o
   return is_scrap_by_size(state, p, options) || (options.min_piece_width > 0 && state.width(p) < options.min_piece_width);
 }
 
+// Scraps (fewer than small_piece_faces faces, or under small_piece_area of the surface):
+// each merges into the neighbour that passes and keeps shapes best (the least shape defect
+// added, then the lowest δ), the shape budget aside: a scrap left on the sheet is worse.
+// Pieces narrower than min_piece_width but no scraps by their size go only where the shape
+// passes.
+// `left_alone`: pieces of the state as it was made (their indices) that stay as they are.
+// `follows`, when given, must also accept a plain merge's piece (on the merged patch) before it
+// is applied; the next best neighbour is tried where it does not.
 template <class State, class Importance>
 void absorb_small_pieces(State& state, const Importance& importance,
                          const Seam_removal_options& options, Seam_removal_result& result,
