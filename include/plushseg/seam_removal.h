@@ -1063,6 +1063,8 @@ class Removal_state {
   bool alive(int p) const { return alive_[p] != 0; }
   std::size_t pieces() const { return pieces_.size(); }
   const Surface_mesh& mesh() const { return mesh_; }
+  /// Whether e is a hard seam, which no merge removes.
+  bool is_hard(Edge_index e) const { return hard_[e]; }
   const Flattened_patch& piece(int p) const { return pieces_[p]; }
   std::vector<Flattened_patch> take_pieces() {
     std::vector<Flattened_patch> out;
@@ -1584,7 +1586,11 @@ void absorb_small_pieces(State& state, const Importance& importance,
           if (why.uv.size() != view.number_of_wedges()) continue;
           const std::vector<std::vector<Edge_index>> closures = crossing_dart_closures(crossing_darts(view, why.uv));
           for (const std::vector<Edge_index>& closure : closures) {
-            if (closure.empty()) continue;
+            // A hard seam inside the union (between the scrap and the neighbour, or a cut the
+            // caller made) is a slit like a dart, and stays open.
+            if (closure.empty() ||
+                std::any_of(closure.begin(), closure.end(), [&](Edge_index e) { return state.is_hard(e); }))
+              continue;
             std::vector<Edge_index> edges = *merges[k].second;
             edges.insert(edges.end(), closure.begin(), closure.end());
             std::sort(edges.begin(), edges.end());
