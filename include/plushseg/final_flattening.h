@@ -424,6 +424,20 @@ Final_flattening_result finalize_pieces(const Surface_mesh& mesh, Seam_edge_map 
 
 namespace internal {
 
+// Per piece, whether it is one of `marked` or shares a vertex with one.
+inline std::vector<char> pieces_meeting(const Surface_mesh& mesh, const std::vector<Flattened_patch>& pieces,
+                                        const std::vector<char>& marked) {
+  std::vector<char> on_marked(mesh.num_vertices(), 0), meets(pieces.size(), 0);
+  for (std::size_t k = 0; k < pieces.size(); ++k)
+    if (marked[k])
+      for (Face_index f : pieces[k].faces)
+        for (Vertex_index v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) on_marked[v.idx()] = 1;
+  for (std::size_t k = 0; k < pieces.size(); ++k)
+    for (Face_index f : pieces[k].faces)
+      for (Vertex_index v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) meets[k] = meets[k] || on_marked[v.idx()];
+  return meets;
+}
+
 // What the final stage's scraps and reshapes are held to, as seam removal's.
 inline Seam_removal_options final_removal_options(const Final_flattening_options& options) {
   Seam_removal_options removal;
@@ -475,7 +489,9 @@ inline bool follows_its_seams(const Patch_view& view, const std::vector<Eigen::V
 /// Splitting pieces that cannot follow their seams leaves some tiny ones, which nobody wants
 /// to cut from fabric. Each is merged into the neighbour with which it passes the test (hard
 /// seams stay), or else cut anew with one (Seam_removal_options::recut_scraps), and the pieces
-/// are equalised again. Where a seam then disagrees by more than `max_mismatch`, the scraps
+/// are equalised again. Where a seam then disagrees by more than `max_mismatch` (one between
+/// pieces the absorptions left as they were, faces and runs, does not count: it disagreed
+/// before them), the scraps
 /// inside the pieces that could not follow their seams are left as they were and the rest are
 /// absorbed again, up to `max_absorption_rounds` times; after that, everything is left as it
 /// was. Returns the pieces merged or cut anew.
@@ -528,7 +544,26 @@ std::size_t absorb_small_final_pieces(const Surface_mesh& mesh, Seam_edge_map se
     const std::size_t changed = merged.absorbed_small + merged.recut_small + merged.darted_small + merged.dissolved_small;
     if (changed == 0) break;
     const Final_flattening_result again = equalize_seam_lengths(mesh, seams, seam_vertices, pieces, options);
-    if (again.worst_mismatch_after <= options.max_mismatch) {
+    std::vector<char> made_by_absorption(pieces.size(), 0);
+    for (std::size_t k = 0; k < pieces.size(); ++k) {
+      const std::vector<Face_index>& faces = pieces[k].faces;
+      const int b = piece_before[faces.front()];
+      made_by_absorption[k] = faces.size() != before[b].faces.size() ||
+                              std::any_of(faces.begin(), faces.end(), [&](Face_index f) { return piece_before[f] != b; });
+    }
+    // A seam that still disagrees between two pieces the round left as they were, faces and
+    // runs (neither made by an absorption nor meeting one at a vertex), disagreed before it:
+    // equalising gives them the same lengths with or without the round. Before the seam
+    // curves some pieces cannot follow their seams yet; the final flattening splits those,
+    // whether the scraps elsewhere were absorbed or not.
+    const bool disagreements_predate_round = [&] {
+      const std::vector<char> touched = internal::pieces_meeting(mesh, pieces, made_by_absorption);
+      for (const internal::Segment_mismatch& s : internal::segment_mismatches(mesh, seams, seam_vertices, pieces))
+        if (s.mismatch > options.max_mismatch && (s.piece_a < 0 || s.piece_b < 0 || touched[s.piece_a] || touched[s.piece_b]))
+          return false;
+      return true;
+    }();
+    if (again.worst_mismatch_after <= options.max_mismatch || disagreements_predate_round) {
       result.worst_mismatch_after = again.worst_mismatch_after;
       result.worst_delta = again.worst_delta;
       result.absorbed_small = merged.absorbed_small;
@@ -546,13 +581,6 @@ std::size_t absorb_small_final_pieces(const Surface_mesh& mesh, Seam_edge_map se
     // of those seams stay as they were instead.
     const std::size_t left_before = left_alone.size();
     newly_left = left_before;
-    std::vector<char> made_by_absorption(pieces.size(), 0);
-    for (std::size_t k = 0; k < pieces.size(); ++k) {
-      const std::vector<Face_index>& faces = pieces[k].faces;
-      const int b = piece_before[faces.front()];
-      made_by_absorption[k] = faces.size() != before[b].faces.size() ||
-                              std::any_of(faces.begin(), faces.end(), [&](Face_index f) { return piece_before[f] != b; });
-    }
     // Every piece of `before` in `piece`, the one it grew from too: narrow pieces are absorbed
     // as well as scraps, and one left out of this was absorbed again, the round failed the same
     // way and every absorption was undone (triceratops in the tool's millimetres: all 24, 56

@@ -280,10 +280,11 @@ PLUSHSEG_DECL Seam_curve_result smooth_piece_seams(Prepared_mesh& prepared, Stru
 /// finalize_flattening() merges them (absorb_small_final_pieces(): whole, with darts, cut anew
 /// or shared out, each union passing the test and able to follow its seams), so that the
 /// curves are traced along the seams that stay. On the refined mesh the same unions fail more
-/// often, on its small corner faces: armadillo at 30 cm ends in 144 pieces (49 of them scraps)
-/// instead of 154 (54); of the other data models only dino and cat change, by little. Where
-/// the seams cannot follow the merges taken, the pass is undone and tried again as there
-/// (Final_flattening_options::max_absorption_rounds). Updates "e:seam", "v:seam" and
+/// often, on its small corner faces (measured at stop 51: armadillo at 30 cm ended in 144
+/// pieces, 49 of them scraps, instead of 154 and 54). Where a seam the merges taken touch
+/// then disagrees, the pass is undone and tried again as there
+/// (Final_flattening_options::max_absorption_rounds); seams that disagree between pieces no
+/// merge touched do not undo it, as they disagreed before. Updates "e:seam", "v:seam" and
 /// "f:patch"; Final_flattening_result counts what it merged.
 PLUSHSEG_DECL Final_flattening_result absorb_scraps(Prepared_mesh& prepared, Structural_seams& structural,
                                                     std::vector<Flattened_patch>& pieces,
