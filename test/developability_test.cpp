@@ -930,11 +930,13 @@ TEST(SeamStraightening, SmoothPathsKeepAPassingPartitionAndZigzagLess) {
   EXPECT_NEAR(after, before - (r.cost_before - r.cost_after), 1e-9 * before);
 }
 
-// A scrap cut off the largest piece of triceratops (its faces round one of its outline's
-// vertices) goes back before the seam curves are traced: the union is the piece that passed.
-// Every piece still passes and the pieces still partition the mesh into discs.
+// A scrap cut off the largest piece of cow (its faces round one of its outline's vertices)
+// goes back before the seam curves are traced: the union is the piece that passed. Every piece
+// still passes and the pieces still partition the mesh into discs. (On triceratops, since
+// stop 53 held the scraps' merges in removal to the shape floor, the scrap so cut off its
+// largest piece stays; on dino, elephant and spot it goes back too.)
 TEST(ScrapAbsorption, BeforeTheSeamCurvesAScrapGoesBackIntoItsPiece) {
-  After_removal r = through_seam_removal("triceratops.off");
+  After_removal r = through_seam_removal("cow.off");
   Surface_mesh& mesh = r.prepared.mesh;
   const internal::Seam_maps m(mesh);
   const Developable_patch_options options;

@@ -166,26 +166,33 @@ TEST(SeamRemoval, ReshapedPiecesMergeFurtherWhenAsked) {
 
 // A scrap that meets a neighbour along two runs of seam (wedged round the pieces between them)
 // merges across one run only, the other left a slit; the final absorption tries those merges
-// with darts too (Final_flattening_options::scrap_darts_across_runs). On cow: 4 more scraps
-// darted in at 30 cm in the tool.
+// with darts too (Final_flattening_options::scrap_darts_across_runs). Whether a data mesh has
+// such a scrap depends on the pieces removal leaves: cow had until the scraps' merges in
+// removal were held to the shape floor (stop 53); the first of these models that has one
+// shows it, and every one keeps its pieces valid either way.
 TEST(FinalFlattening, ScrapDartsAreTriedAcrossOneOfSeveralRuns) {
-  const Polygon_soup soup = read_polygon_soup_file(test::data_path("cow.off"));
-  Pipeline_run plain = run_pipeline(prepare_mesh(soup));
-  Pipeline_run across = run_pipeline(prepare_mesh(soup));
-  const Developable_patch_options options;
-  Final_flattening_options off;
-  off.scrap_darts_across_runs = false;
   EXPECT_TRUE(Final_flattening_options().scrap_darts_across_runs);
   EXPECT_FALSE(Seam_removal_options().scrap_darts_across_runs);
-  const Final_flattening_result a =
-      finalize_flattening(plain.prepared, plain.structural, plain.removal.pieces, options, off);
-  const Final_flattening_result b =
-      finalize_flattening(across.prepared, across.structural, across.removal.pieces, options);
-  EXPECT_GT(b.darted_small, a.darted_small);
-  EXPECT_LT(across.removal.pieces.size(), plain.removal.pieces.size());
-  EXPECT_LE(b.worst_delta, options.local.test.threshold);
-  EXPECT_LE(b.worst_mismatch_after, Final_flattening_options().max_mismatch);
-  expect_valid_pieces(across);
+  const Developable_patch_options options;
+  bool shown = false;
+  for (const char* name : {"cow.off", "triceratops.off", "dino.off", "elephant.off", "bear.off"}) {
+    SCOPED_TRACE(name);
+    const Polygon_soup soup = read_polygon_soup_file(test::data_path(name));
+    Pipeline_run plain = run_pipeline(prepare_mesh(soup));
+    Pipeline_run across = run_pipeline(prepare_mesh(soup));
+    Final_flattening_options off;
+    off.scrap_darts_across_runs = false;
+    const Final_flattening_result a =
+        finalize_flattening(plain.prepared, plain.structural, plain.removal.pieces, options, off);
+    const Final_flattening_result b =
+        finalize_flattening(across.prepared, across.structural, across.removal.pieces, options);
+    EXPECT_LE(b.worst_delta, options.local.test.threshold);
+    EXPECT_LE(b.worst_mismatch_after, Final_flattening_options().max_mismatch);
+    expect_valid_pieces(across);
+    shown = b.darted_small > a.darted_small && across.removal.pieces.size() < plain.removal.pieces.size();
+    if (shown) break;
+  }
+  EXPECT_TRUE(shown);
 }
 
 // A mesh cut into pieces by a label per face (seams where the label changes, and `extra`),
@@ -328,9 +335,9 @@ TEST(SeamRemoval, AMergeContainingAClearFailureIsRefusedUntested) {
 
 // Two quadrants side by side make a rectangle; a third makes an L, developable but with a
 // shape defect of ¾ (1 − (6/7) / (8 / (6 + √2))) ≈ 0.154 of the unit square: over the default
-// budget (0.01), inside an infinite one; and under a floor of 0.9 it is refused unless it
-// absorbs a scrap.
-TEST(SeamRemoval, TheShapeBudgetAndFloorRefuseAnArmButTakeAScrap) {
+// budget (0.01), inside an infinite one; and under a floor of 0.9 it is refused, also where the
+// quadrant is a scrap (the scraps' absorption, a last try, takes it whatever its shape).
+TEST(SeamRemoval, TheShapeBudgetAndFloorRefuseAnArmEvenToAScrap) {
   const double l_quality = (6.0 / 7) / (8 / (6 + std::sqrt(2.0)));
   auto bottom_half = [](Removal_state<Arap_tester>& state, const Quadrants& grid) {
     const Piece_shape predicted = state.predicted_shape(0, 1, grid.shared(0, 1));
@@ -361,11 +368,11 @@ TEST(SeamRemoval, TheShapeBudgetAndFloorRefuseAnArmButTakeAScrap) {
     EXPECT_NEAR(state.defect_change(0, 2, predicted), 0.75 * (1 - l_quality), 1e-6);
     const Removal_evaluation l = state.evaluate(grid.shared(0, 2), 0, 2);
     EXPECT_NEAR(l.shape.solidity, 6.0 / 7, 1e-3);
-    EXPECT_EQ(l.passes, run == 1 || run == 3);
-    EXPECT_EQ(l.shape_refused, run == 0 || run == 2);
+    EXPECT_EQ(l.passes, run == 1);
+    EXPECT_EQ(l.shape_refused, run != 1);
     // Refused on the layouts side by side, without a flattening: over twice the budget, or
     // under the floor.
-    EXPECT_EQ(l.flattened, run == 1 || run == 3);
+    EXPECT_EQ(l.flattened, run == 1);
     // A last try ignores shape.
     EXPECT_TRUE(state.evaluate(grid.shared(0, 2), 0, 2, /*cold_retry=*/true).passes);
   }
@@ -1007,9 +1014,7 @@ TEST(SeamRemoval, APieceNarrowOnlyIsAbsorbedOnlyWhereTheShapePasses) {
     for (int q : {1, 2}) {  // either union passes, and its shape would be refused in a merge
       const Removal_evaluation ev = state.evaluate(grid.shared(0, q), 0, q, true);
       ASSERT_TRUE(ev.passes);
-      auto rule = state.shape_rule(0, q);
-      rule.absorbs_scrap = false;
-      EXPECT_TRUE(state.refuses_shape(rule, ev.shape, 0, std::numeric_limits<double>::infinity()));
+      EXPECT_TRUE(state.refuses_shape(state.shape_rule(0, q), ev.shape, 0, std::numeric_limits<double>::infinity()));
     }
     Seam_removal_result result;
     internal::absorb_small_pieces(state, Mean_unnaturalness{}, options, result);

@@ -380,24 +380,24 @@ class Removal_state {
 
   /// What the shape of a merge of a and b is held to, read from the state (under the lock):
   /// a piece whose shape is not acceptable (an arm, a hook) is refused unless it is no worse
-  /// than the larger of the two or absorbs a scrap (which absorb_small_pieces() would merge
-  /// anyway, at more cost).
+  /// than the larger of the two. A scrap's merge too: absorb_small_pieces() takes in the
+  /// scraps left once the merges are done, shape aside, into pieces grown by then, where a
+  /// scrap adds a tooth at most. Let through here (as it was until stop 53), two scraps' spiky
+  /// union went on growing, each merge no worse than its larger part: on cow, 102 of the 106
+  /// merges that made a piece beyond the floor were a scrap's, and the surface in pieces of
+  /// solidity under 0.6 was 11 %, now 6 % (docs/measurements.md).
   struct Shape_rule {
     double larger_quality = 0;
-    bool absorbs_scrap = false;
   };
   Shape_rule shape_rule(int a, int b) const {
     const int larger = a == b || pieces_[a].area >= pieces_[b].area ? a : b;
-    const int smaller = larger == a ? b : a;
-    return {shape_policy_.quality(shape_[larger]),
-            a != b && (pieces_[smaller].faces.size() < options_.small_piece_faces ||
-                       pieces_[smaller].area < options_.small_piece_area * total_area_)};
+    return {shape_policy_.quality(shape_[larger])};
   }
   /// Whether a merged piece of `shape`, which adds `change` to the pieces' total shape defect,
   /// is refused for shape: over `allowed`, or not acceptable as `rule` says.
   bool refuses_shape(const Shape_rule& rule, const Piece_shape& shape, double change, double allowed) const {
-    return change > allowed || (!rule.absorbs_scrap && !shape_policy_.acceptable(shape) &&
-                                shape_policy_.quality(shape) < rule.larger_quality - 0.01);
+    return change > allowed ||
+           (!shape_policy_.acceptable(shape) && shape_policy_.quality(shape) < rule.larger_quality - 0.01);
   }
 
   // The piece formed by removing `edges` (all between pieces a and b, or inside a if a == b).
@@ -1565,9 +1565,8 @@ void absorb_small_pieces(State& state, const Importance& importance,
       const bool narrow_only = !scrap_by_size(p);
       auto shape_passes = [&](int q, const Piece_shape& shape) {
         if (!narrow_only) return true;
-        auto rule = state.shape_rule(std::min(p, q), std::max(p, q));
-        rule.absorbs_scrap = false;
-        return !state.refuses_shape(rule, shape, 0.0, std::numeric_limits<double>::infinity());
+        return !state.refuses_shape(state.shape_rule(std::min(p, q), std::max(p, q)), shape, 0.0,
+                                    std::numeric_limits<double>::infinity());
       };
       // What stopped each union, for a scrap that stays (Scrap_left).
       std::vector<Scrap_obstacle> stopped(merges.size());
