@@ -556,14 +556,14 @@ std::size_t absorb_small_final_pieces(const Surface_mesh& mesh, Seam_edge_map se
     // equalising gives them the same lengths with or without the round. Before the seam
     // curves some pieces cannot follow their seams yet; the final flattening splits those,
     // whether the scraps elsewhere were absorbed or not.
-    const bool disagreements_predate_round = [&] {
+    const auto disagreements_predate_round = [&] {
       const std::vector<char> touched = internal::pieces_meeting(mesh, pieces, made_by_absorption);
       for (const internal::Segment_mismatch& s : internal::segment_mismatches(mesh, seams, seam_vertices, pieces))
         if (s.mismatch > options.max_mismatch && (s.piece_a < 0 || s.piece_b < 0 || touched[s.piece_a] || touched[s.piece_b]))
           return false;
       return true;
-    }();
-    if (again.worst_mismatch_after <= options.max_mismatch || disagreements_predate_round) {
+    };
+    if (again.worst_mismatch_after <= options.max_mismatch || disagreements_predate_round()) {
       result.worst_mismatch_after = again.worst_mismatch_after;
       result.worst_delta = again.worst_delta;
       result.absorbed_small = merged.absorbed_small;
