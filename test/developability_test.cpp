@@ -4,6 +4,7 @@
 #include <plushseg/candidate_seams.h>
 #include <plushseg/developability.h>
 #include <plushseg/flattening.h>
+#include <plushseg/internal/memoized_tester.h>
 #include <plushseg/local_seams.h>
 #include <plushseg/patches.h>
 #include <plushseg/pipeline.h>
@@ -157,6 +158,95 @@ TEST(PatchView, ADartOpensAlongItsSlit) {
   for (const auto& [vertex, ws] : wedges_of)
     if (ws.size() == 2 && (r.uv[ws[0]] - r.uv[ws[1]]).norm() > 1e-3) ++opened;
   EXPECT_EQ(opened, static_cast<int>(dart.size()));
+}
+
+// Counts the tests it runs (ARAP's), to see which a memoized tester answers from memory.
+struct Counting_tester {
+  static constexpr const char* name = "counting";
+  static constexpr double bound_factor = Arap_tester::bound_factor;
+  int* calls;
+  Developability_result operator()(const Patch_view& v, const Developability_options& o) const {
+    ++*calls;
+    return Arap_tester{}(v, o);
+  }
+  Developability_result operator()(const Patch_view& v, const Developability_options& o,
+                                   const std::vector<Eigen::Vector2d>& start) const {
+    ++*calls;
+    return Arap_tester{}(v, o, start);
+  }
+};
+
+TEST(Developability, AMemoizedTesterAnswersFromMemoryOnlyTheSameQuestion) {
+  Patch_fixture cap(hemisphere());
+  // The cap cut in two from rim to rim over the pole; the patch is the side of the first face.
+  Vertex_index east, west, pole;
+  for (Vertex_index v : cap.mesh.vertices()) {
+    const Point_3& x = cap.mesh.point(v);
+    if (pole == Vertex_index() || x.z() > cap.mesh.point(pole).z()) pole = v;
+    if (!cap.mesh.is_border(v)) continue;
+    if (east == Vertex_index() || x.x() > cap.mesh.point(east).x()) east = v;
+    if (west == Vertex_index() || x.x() < cap.mesh.point(west).x()) west = v;
+  }
+  std::vector<Edge_index> cut = shortest_path(cap.mesh, cap.weight, east, pole);
+  for (Edge_index e : shortest_path(cap.mesh, cap.weight, pole, west)) cut.push_back(e);
+  ASSERT_GE(cut.size(), 4u);
+  for (Edge_index e : cut) set_seam(cap.mesh, cap.seams, cap.seam_vertices, e, true);
+  std::vector<std::size_t> label(cap.mesh.number_of_faces());
+  ASSERT_EQ(label_patches(cap.mesh, cap.seams, CGAL::make_property_map(label)), 2u);
+  std::vector<Face_index> side, other;
+  for (Face_index f : cap.mesh.faces()) (label[f] == label[*cap.mesh.faces().begin()] ? side : other).push_back(f);
+  auto view = [&] { return Patch_view(cap.mesh, cap.seams, cap.seam_vertices, side); };
+
+  int calls = 0;
+  const Counting_tester counting{&calls};
+  const internal::Memoized_tester<Counting_tester> memo(counting);
+  const Developability_options test{0.05, Area_measure::absolute};
+  const Developability_result first = memo(view(), test);
+  const Developability_result again = memo(view(), test);  // a view built anew, the same patch
+  EXPECT_EQ(calls, 1);
+  EXPECT_EQ(again.passes, first.passes);
+  EXPECT_EQ(again.delta, first.delta);
+  ASSERT_EQ(again.uv.size(), first.uv.size());
+  for (std::size_t w = 0; w < first.uv.size(); ++w) EXPECT_EQ(again.uv[w], first.uv[w]);
+  // A copy shares the memory, as the stages pass testers by value.
+  const internal::Memoized_tester<Counting_tester> copy = memo;
+  copy(view(), test);
+  EXPECT_EQ(calls, 1);
+  EXPECT_EQ(memo.counts(), std::make_pair(std::size_t(2), std::size_t(1)));
+
+  // Another threshold, or a start, is another question.
+  memo(view(), {0.2, Area_measure::absolute});
+  EXPECT_EQ(calls, 2);
+  ASSERT_FALSE(first.uv.empty());
+  memo(view(), test, first.uv);
+  memo(view(), test, first.uv);
+  EXPECT_EQ(calls, 3);
+
+  // The same faces with a seam of the other patch now meeting the patch's outline: the cut's
+  // sides split into two runs there, which the run springs pull apart, so it is asked again.
+  const Patch_view before = view();
+  Edge_index spoke;
+  for (std::size_t k = 1; k + 1 < cut.size() && spoke == Edge_index(); ++k) {
+    const Vertex_index v = cap.mesh.vertex(cut[k], 0);
+    for (Halfedge_index h : CGAL::halfedges_around_target(cap.mesh.halfedge(v), cap.mesh)) {
+      const Edge_index e = cap.mesh.edge(h);
+      if (cap.seams[e] || cap.mesh.is_border(e)) continue;
+      if (label[cap.mesh.face(h)] != label[other.front()] || label[cap.mesh.face(cap.mesh.opposite(h))] != label[other.front()]) continue;
+      spoke = e;
+      break;
+    }
+  }
+  ASSERT_NE(spoke, Edge_index());
+  set_seam(cap.mesh, cap.seams, cap.seam_vertices, spoke, true);
+  const Patch_view after = view();
+  ASSERT_EQ(after.number_of_wedges(), before.number_of_wedges());
+  ASSERT_EQ(after.boundary_runs().size(), before.boundary_runs().size() + 1);
+  memo(after, test);
+  EXPECT_EQ(calls, 4);
+  // The spoke gone again, the first question again: remembered.
+  set_seam(cap.mesh, cap.seams, cap.seam_vertices, spoke, false);
+  memo(view(), test);
+  EXPECT_EQ(calls, 4);
 }
 
 TEST(Flattening, DevelopablePatchesFlattenExactlyAtTrueScale) {

@@ -14,6 +14,7 @@
 
 #include <plushseg/developability.h>
 #include <plushseg/flattening.h>
+#include <plushseg/internal/memoized_tester.h>
 #include <plushseg/internal/parallel.h>
 #include <plushseg/internal/seam_overlay.h>
 #include <plushseg/local_seams.h>
@@ -525,9 +526,13 @@ std::size_t absorb_small_final_pieces(const Surface_mesh& mesh, Seam_edge_map se
   };
   std::vector<int> left_alone;  // pieces of `before` whose absorption the seams cannot follow
   std::size_t newly_left = 0;    // where the pieces the last round left alone begin in it
+  // Each round starts again from the same pieces and asks most of the last round's tests
+  // again: they are answered from memory (armadillo at 30 cm: 5220 of 7849 tests before the
+  // seam curves, 2895 of 5365 after; 60 MB).
+  const internal::Memoized_tester<Tester> memo(tester);
   for (std::size_t round = 0; round < options.max_absorption_rounds; ++round) {
     if (round > 0) restore();
-    Removal_state<Tester> state(mesh, seams, seam_vertices, hard, weights, pieces, tester, removal);
+    Removal_state<internal::Memoized_tester<Tester>> state(mesh, seams, seam_vertices, hard, weights, pieces, memo, removal);
     // Left alone, a piece that is neither scrap nor narrow changes nothing (it may still take
     // a scrap in): where the last round left only such pieces, this one would repeat it
     // (triceratops, symmetric: the third round of three, 0.4 s of the tool's 3.9 s).
