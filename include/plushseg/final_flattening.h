@@ -495,7 +495,8 @@ inline bool follows_its_seams(const Patch_view& view, const std::vector<Eigen::V
 /// before them), the scraps
 /// inside the pieces that could not follow their seams are left as they were and the rest are
 /// absorbed again, up to `max_absorption_rounds` times; after that, everything is left as it
-/// was. Returns the pieces merged or cut anew.
+/// was. A test asked again in a later round is answered from memory (the tester's answer
+/// depends on the question alone, docs/concepts.md). Returns the pieces merged or cut anew.
 template <class Tester, class EdgeWeightMap, class HardSeamMap>
 std::size_t absorb_small_final_pieces(const Surface_mesh& mesh, Seam_edge_map seams, Seam_vertex_map seam_vertices,
                                       HardSeamMap hard, EdgeWeightMap weights, std::vector<Flattened_patch>& pieces,

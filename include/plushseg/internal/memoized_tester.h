@@ -50,7 +50,7 @@ class Memoized_tester {
  private:
   // Everything the answer depends on, compared in full (the hash only finds the bucket).
   struct Key {
-    std::vector<std::uint32_t> cells;  // faces, then each face's three wedges
+    std::vector<std::uint32_t> cells;  // the faces, then per face its three wedges and junction bits
     std::vector<double> start;         // empty without a start
     double threshold = 0;
     int measure = 0;
