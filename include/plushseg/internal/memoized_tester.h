@@ -33,7 +33,7 @@ class Memoized_tester {
   }
   template <class T = Tester, std::enable_if_t<supports_warm_start<T>::value, int> = 0>
   Developability_result operator()(const Patch_view& patch, const Developability_options& options,
-                                   std::vector<Eigen::Vector2d> start) const {
+                                   const std::vector<Eigen::Vector2d>& start) const {
     return recall(patch, options, &start, [&] { return (*tester_)(patch, options, start); });
   }
 
@@ -42,16 +42,12 @@ class Memoized_tester {
     std::lock_guard<std::mutex> lock(memory_->mutex);
     return {memory_->recalled, memory_->run};
   }
-  std::size_t bytes() const {
-    std::lock_guard<std::mutex> lock(memory_->mutex);
-    return memory_->bytes;
-  }
 
  private:
   // Everything the answer depends on, compared in full (the hash only finds the bucket).
   struct Key {
     std::vector<std::uint32_t> cells;  // the faces, then per face its three wedges and junction bits
-    std::vector<double> start;         // empty without a start
+    std::vector<Eigen::Vector2d> start;  // empty without a start
     double threshold = 0;
     int measure = 0;
     bool allow_overlaps = false;
@@ -60,7 +56,7 @@ class Memoized_tester {
       return threshold == o.threshold && measure == o.measure && allow_overlaps == o.allow_overlaps &&
              warm == o.warm && cells == o.cells &&
              start.size() == o.start.size() &&
-             (start.empty() || std::memcmp(start.data(), o.start.data(), start.size() * sizeof(double)) == 0);
+             (start.empty() || std::memcmp(start.data(), o.start.data(), start.size() * sizeof(Eigen::Vector2d)) == 0);
     }
   };
   struct Key_hash {
@@ -71,11 +67,12 @@ class Memoized_tester {
         h *= 1099511628211ull;
       };
       for (std::uint32_t c : k.cells) mix(c);
-      for (double d : k.start) {
-        std::uint64_t w;
-        std::memcpy(&w, &d, sizeof w);
-        mix(w);
-      }
+      for (const Eigen::Vector2d& p : k.start)
+        for (int i = 0; i < 2; ++i) {
+          std::uint64_t w;
+          std::memcpy(&w, &p[i], sizeof w);
+          mix(w);
+        }
       std::uint64_t t;
       std::memcpy(&t, &k.threshold, sizeof t);
       mix(t);
@@ -110,8 +107,7 @@ class Memoized_tester {
     }
     if (start) {
       key.warm = true;
-      key.start.reserve(2 * start->size());
-      for (const Eigen::Vector2d& p : *start) key.start.insert(key.start.end(), {p.x(), p.y()});
+      key.start = *start;
     }
     key.threshold = options.threshold;
     key.measure = static_cast<int>(options.measure);
@@ -125,7 +121,7 @@ class Memoized_tester {
       }
     }
     Developability_result r = run();
-    const std::size_t bytes = sizeof(std::uint32_t) * key.cells.size() + sizeof(double) * key.start.size() +
+    const std::size_t bytes = sizeof(std::uint32_t) * key.cells.size() + sizeof(Eigen::Vector2d) * key.start.size() +
                               sizeof(Eigen::Vector2d) * r.uv.size() + sizeof(double) * r.face_area_change.size();
     std::lock_guard<std::mutex> lock(memory_->mutex);
     ++memory_->run;
