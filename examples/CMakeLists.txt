@@ -24,4 +24,7 @@ plushseg_example(custom_weight_term "with the underside term" triceratops.off)
 plushseg_example(custom_tester "[1-9][0-9]* pieces \\(from [1-9][0-9]*\\)" fish_low_resolution.obj)
 plushseg_example(user_seams "pieces; ([1-9][0-9]*) of \\1 user seam edges kept" triceratops.off
                  triceratops_seams.txt)
+plushseg_example(symmetric_pipeline
+                 "[1-9][0-9]* pieces, [1-9][0-9]* to draw \\([1-9][0-9]* mirror pairs, [0-9]+ joined across the plane\\), mirrored area (1|0\\.9[0-9]*), worst area change 0\\.0[0-4]"
+                 fish_low_resolution.obj)
 plushseg_example(stage_by_stage "after removal: [1-9][0-9]* pieces" fish_low_resolution.obj)
