@@ -39,6 +39,7 @@
 #include <plushseg/skeleton.h>
 
 #include <chrono>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -317,11 +318,15 @@ struct Mirror_pair_merge_options {
   /// piece drawn in full. Each half keeps its part of the piece's layout (the other half its
   /// mirror image), where that passes the test.
   bool split_unfoldable = true;
-  /// Last too: each piece its own mirror image cut in two along the plane, as above, where that
-  /// lowers its shape defect, area × (1 − quality) (Compact_shape), by at least this share of
-  /// the surface: the price of a piece, as for a cut at a neck (Piece_splitting_options::
-  /// min_gain). One piece fewer is not worth a branching one. Infinity: none is cut for shape.
-  double split_gain = 0.003;
+  /// Last too, where finite: each piece its own mirror image that could go on the fold cut in
+  /// two along the plane, as above, where that lowers its shape defect, area × (1 − quality)
+  /// (Compact_shape), by at least this share of the surface (0.003 is the price of a cut at a
+  /// neck, Piece_splitting_options::min_gain). Infinity (the default): none is cut for shape.
+  /// The sheet draws a piece on the fold as its half, the very outline each half would have,
+  /// so the cut only adds a piece to cut and a centre seam to sew; with 0.003 the twelve
+  /// measured models end with 819 pieces instead of 805, at a mean solidity of 0.830 instead
+  /// of 0.825 measured on the whole pieces (docs/measurements.md, stop 55).
+  double split_gain = std::numeric_limits<double>::infinity();
   /// The shortest fold worth laying on the fabric's fold, as a share of the piece's extent
   /// along it (the sheet refuses shorter folds too).
   double min_fold_share = 0.3;

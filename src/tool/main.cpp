@@ -83,6 +83,7 @@ struct Command_line {
   std::string up = "y";
   std::string symmetry = "auto";
   bool merge_mirror_pairs = true;
+  bool split_folds_for_shape = false;
   plushseg::Mirror_pair_merge_options mirror_merge;
   bool place_on_fold = true;
 };
@@ -299,6 +300,12 @@ void add_options(CLI::App& app, Command_line& cl) {
                  "With --merge-mirror-pairs, cut each piece that is its own mirror image but cannot be cut on "
                  "the fold (one half folds over the other, or a deep centre dart leaves a short fold) in two "
                  "along the centre: a mirror pair, drawn once and cut twice")
+      ->capture_default_str();
+  app.add_option("--split-folds-for-shape", cl.split_folds_for_shape,
+                 "With --merge-mirror-pairs, also cut in two along the centre each piece that could go on the "
+                 "fold but whose halves are better shaped than the whole by the price of a piece (--neck-gain). "
+                 "Off by default: the sheet draws such a piece as its half all the same, and the cut only adds "
+                 "a piece to cut and a centre seam to sew")
       ->capture_default_str();
   app.add_option("--place-on-fold", cl.place_on_fold,
                  "With a symmetric layout, draw each piece that straddles the centre and mirrors onto itself "
@@ -635,7 +642,8 @@ int run(Command_line& cl) {
         for (plushseg::Face_index f : pieces[k].faces) unmerged_piece[f] = k;
       if (cl.merge_mirror_pairs && removal) {  // local seams' pieces stay as that stage left them
         plushseg::Mirror_pair_merge_options mirror_merge = cl.mirror_merge;
-        mirror_merge.split_gain = cl.splitting.min_gain;  // a cut along the plane priced as one at a neck
+        if (cl.split_folds_for_shape)
+          mirror_merge.split_gain = cl.splitting.min_gain;  // a cut along the plane priced as one at a neck
         merged_mirror_pairs = plushseg::merge_mirror_pairs(prepared, pieces, merging, final_options, mirror_merge);
       }
       std::vector<bool> carried(mesh.number_of_edges(), false);
