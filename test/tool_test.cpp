@@ -839,6 +839,24 @@ TEST(Tool, SeamChainsAndLocalSeamsGetASymmetricLayout) {
 
 // The torus' pieces across its mirror plane that mirror onto themselves are drawn as halves on
 // the fold: as many pattern pieces and pieces to cut as drawn whole, on a smaller sheet.
+// A piece that can go on the fold stays whole unless --split-folds-for-shape asks for the cut
+// for shape: torus' fold piece then becomes a mirror pair, one piece more, as many to draw.
+TEST(Tool, FoldPiecesAreCutForShapeOnlyWhenAsked) {
+  Temporary_directory dir;
+  std::map<bool, nlohmann::json> report;
+  for (bool split : {false, true}) {
+    const std::string out = dir.file(split ? "split" : "whole");
+    ASSERT_EQ(run_tool(test::data_path("torus.obj") + " -o " + out + " --size 30cm -q --split-folds-for-shape " +
+                           (split ? "true" : "false"), dir).status, 0);
+    report[split] = nlohmann::json::parse(read_file(out + "/report.json"));
+  }
+  EXPECT_EQ(report[false]["symmetry"]["halves"]["split_for_shape"], 0);
+  const std::size_t cut = report[true]["symmetry"]["halves"]["split_for_shape"].get<std::size_t>();
+  EXPECT_GE(cut, 1u);
+  EXPECT_EQ(report[true]["pieces"]["count"].get<std::size_t>(), report[false]["pieces"]["count"].get<std::size_t>() + cut);
+  EXPECT_EQ(report[true]["symmetry"]["layout"]["pieces_to_draw"], report[false]["symmetry"]["layout"]["pieces_to_draw"]);
+}
+
 TEST(Tool, SymmetricPiecesGoOnTheFoldUnlessTold) {
   Temporary_directory dir;
   std::map<bool, nlohmann::json> sheet;
